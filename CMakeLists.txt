@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.18)
+project(stridemap VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(STRIDEMAP_BUILD_TESTS "Build the test suite" ON)
+option(STRIDEMAP_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(stridemap
+  src/model/biped3d.cpp
+  src/model/compass_gait.cpp
+  src/model/simplest_walker.cpp
+  src/control/spline_roll.cpp
+  src/hybrid/cvodes_integrator.cpp
+  src/hybrid/biped3d_system.cpp
+  src/hybrid/planar_systems.cpp
+  src/config/registry.cpp
+  src/config/config.cpp
+  src/config/scenario.cpp
+)
+add_library(stridemap::stridemap ALIAS stridemap)
+target_include_directories(stridemap PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(stridemap PUBLIC Eigen3::Eigen SUNDIALS::cvodes_shared Ceres::ceres
+  PRIVATE yaml-cpp)
+target_compile_options(stridemap PRIVATE -Wall -Wextra)
+
+add_executable(stridemap_cli apps/stridemap.cpp apps/commands_model.cpp apps/commands_simulate.cpp)
+set_target_properties(stridemap_cli PROPERTIES OUTPUT_NAME stridemap)
+target_link_libraries(stridemap_cli PRIVATE stridemap nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_options(stridemap_cli PRIVATE -Wall -Wextra)
+
+include(GNUInstallDirs)
+install(TARGETS stridemap EXPORT stridemapTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS stridemap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/stridemap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT stridemapTargets NAMESPACE stridemap:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stridemap)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/stridemapConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/stridemapConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stridemap)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/stridemapConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stridemapConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/stridemapConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stridemap)
+
+if(STRIDEMAP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,41 @@
+// Shared pieces of the stridemap command line: loading a config with --set overrides, JSON
+// conversion of Eigen values, and output files written atomically (temp file + rename) only after
+// all input has been validated.
+#pragma once
+
+#include <Eigen/Dense>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "stridemap/config/scenario.hpp"
+
+namespace stridemap::cli {
+
+using nlohmann::json;
+
+struct CommonOptions {
+  std::string config_path;
+  std::vector<std::string> sets;
+  bool json = false;
+};
+
+void add_common(CLI::App* sub, CommonOptions& o);
+Config load_config(const CommonOptions& o);
+
+json to_json(const Eigen::MatrixXd& m);  // row-major nested lists
+json vec_json(const Eigen::VectorXd& v);
+std::vector<double> parse_vector(const std::string& option, const std::string& text, size_t n);
+
+// Writes `content` to `path` atomically.
+void write_file_atomic(const std::string& path, const std::string& content);
+// Creates the directory (and parents) if needed.
+void ensure_directory(const std::string& dir);
+
+int run_model(const CommonOptions& o, const std::string& q, const std::string& qd, const std::string& side);
+int run_impact(const CommonOptions& o, const std::string& q, const std::string& qd, const std::string& side,
+               bool inverse);
+int run_simulate(const CommonOptions& o, long steps, const std::string& out_dir);
+
+}  // namespace stridemap::cli

@@ -1,0 +1,179 @@
+// The closed-loop biped3d as a hybrid system: continuous dynamics of Eq. (1) under any combination of
+// the paper's control terms (Eq. 30 and Section III-B), the events of hybrid/events.hpp, and the heel
+// strike reset (Eq. 2, Eq. 24, mirror). State x = (q1, q2, q3, qd1, qd2, qd3), world roll sense.
+//
+// Closed-loop accelerations. With tau = tau_dcp + tau_g + tau_ef3 + tau_roll + tau_lock and
+// tau_dcp = M* qdd + C* qd (Eq. 7), Eq. (1) becomes
+//     (M - M*) qdd = tau_g + tau_ef3 + tau_roll + C* qd - C qd - g + J^T lambda,
+// solved together with qdd3 = 0 and lambda when the hip is locked (Eqs. 19-21). Solving the coupled
+// system is what "no lagged qdd" means: tau_dcp is recomputed from the same qdd for the record.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "stridemap/control/decoupling.hpp"
+#include "stridemap/control/empirical_roll.hpp"
+#include "stridemap/control/energy_feedback.hpp"
+#include "stridemap/control/gravity_reconstruction.hpp"
+#include "stridemap/control/spline_roll.hpp"
+#include "stridemap/hybrid/events.hpp"
+#include "stridemap/hybrid/fall_limits.hpp"
+#include "stridemap/model/biped3d.hpp"
+#include "stridemap/model/biped3d_impact.hpp"
+
+namespace stridemap {
+
+struct Biped3dControl {
+  bool decoupling = false;      // tau_dcp, Eq. (7)
+  bool gravity = false;         // tau_g, Eq. (9)
+  bool energy_feedback = false; // tau_ef3, Eq. (18)
+  bool hip_lock = false;        // tau_lock, Eqs. (19)-(21)
+  bool spline_roll = false;     // tau_spl, Eq. (27)
+  bool empirical_roll = false;  // tau_emp, Eq. (29)
+  EnergyFeedbackParams ef;
+  SplineRollReference spline;
+  EmpiricalRollParams emp;
+  bool any() const { return decoupling || gravity || energy_feedback || hip_lock || spline_roll || empirical_roll; }
+};
+
+// Torque terms at one instant (for records and reports).
+struct Biped3dTorques {
+  Eigen::Vector3d dcp = Eigen::Vector3d::Zero(), g = Eigen::Vector3d::Zero(), ef = Eigen::Vector3d::Zero(),
+                  lock = Eigen::Vector3d::Zero(), roll = Eigen::Vector3d::Zero();
+  double ef_denominator = 0.0;
+  Eigen::Vector3d total() const { return dcp + g + ef + lock + roll; }
+};
+
+template <int N> struct ImpactOutcome {
+  Eigen::Matrix<double, N, 1> x_plus;
+  Mode mode_plus;
+  bool valid = true;
+  std::string invalid_reason;
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();  // ground frame (planar: x, z, 0)
+  double step_length = 0.0;                           // toe position along the walking direction
+  double kinetic_energy_loss = 0.0;
+};
+
+class Biped3dSystem {
+ public:
+  static constexpr int N = 6;
+  static constexpr int nq = 3;
+  using State = Eigen::Matrix<double, N, 1>;
+  template <class T> using StateT = Eigen::Matrix<T, N, 1>;
+  enum Root { kHeelStrike = 0, kLegsPass, kHipLock, kHipLow, kRollLimit, kCounter, kRoots };
+
+  Biped3dSystem() = default;
+  Biped3dSystem(const Biped3d& model, const Biped3dControl& control, const FallLimits& falls)
+      : model_(model), control_(control), falls_(falls) {}
+  const Biped3d& model() const { return model_; }
+  const Biped3dControl& control() const { return control_; }
+  Biped3dControl& control() { return control_; }
+  const FallLimits& falls() const { return falls_; }
+  static const char* name() { return "biped3d"; }
+  static std::vector<std::string> coordinate_names() { return {"q1", "q2", "q3", "qd1", "qd2", "qd3"}; }
+  bool time_dependent() const { return control_.spline_roll; }
+
+  // Closed-loop vector field. `torques`, if given, receives every term (double only).
+  template <class T>
+  void rhs(double t, const StateT<T>& x, const Mode& mode, StateT<T>& xd, Biped3dTorques* torques = nullptr) const {
+    const int s = mode.side;
+    const Vec3T<T> q = x.template head<3>(), qd = x.template tail<3>();
+    const Mat3T<T> M = model_.mass_matrix(q, s);
+    const Mat3T<T> C = model_.coriolis(q, qd, s);
+    const Vec3T<T> G = model_.gravity(q, s);
+    Vec3T<T> tau_g = Vec3T<T>::Zero(), tau_ef = Vec3T<T>::Zero(), tau_roll = Vec3T<T>::Zero();
+    T den = T(0.0);
+    if (control_.gravity) tau_g = gravity_reconstruction_torque(model_, q, s);
+    if (control_.energy_feedback) tau_ef = energy_feedback_torque(model_, control_.ef, q, qd, &den);
+    if (control_.spline_roll) tau_roll[0] += spline_roll_torque(control_.spline, t, s, q[0], qd[0]);
+    if (control_.empirical_roll) tau_roll[0] += empirical_roll_torque(model_, control_.emp, s, q, qd);
+    Vec3T<T> r = tau_g + tau_ef + tau_roll - C * qd - G;
+    Mat3T<T> A = M;
+    if (control_.decoupling) {
+      r += decoupling_velocity_torque(C, qd);
+      A = decoupled_inertia(M);
+    }
+    Vec3T<T> qdd;
+    T lambda = T(0.0);
+    if (mode.locked) {
+      // qdd3 = 0; rows 1-2 give qdd1, qdd2; row 3 gives the multiplier (Eq. 21).
+      const T det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+      qdd[0] = (r[0] * A(1, 1) - A(0, 1) * r[1]) / det;
+      qdd[1] = (A(0, 0) * r[1] - A(1, 0) * r[0]) / det;
+      qdd[2] = T(0.0);
+      lambda = A(2, 0) * qdd[0] + A(2, 1) * qdd[1] - r[2];
+    } else {
+      qdd = A.inverse() * r;  // 3x3 cofactor inverse: no allocation, works for Jets
+    }
+    xd.template head<3>() = qd;
+    xd.template tail<3>() = qdd;
+    if constexpr (std::is_same_v<T, double>) {
+      if (torques) {
+        torques->g = tau_g;
+        torques->ef = tau_ef;
+        torques->roll = tau_roll;
+        torques->ef_denominator = den;
+        torques->lock = Eigen::Vector3d(0.0, 0.0, lambda);
+        torques->dcp = control_.decoupling ? decoupling_torque(M, C, qd, qdd) : Eigen::Vector3d::Zero();
+      }
+    }
+  }
+
+  // Event functions (hybrid/events.hpp); inactive ones are the constant 1.
+  template <class T>
+  T guard(int root, const StateT<T>& x, const Mode& mode) const {
+    const Vec3T<T> q = x.template head<3>();
+    switch (root) {
+      case kHeelStrike: return mode.armed ? model_.toe_height(q, mode.side) : T(1.0);
+      case kLegsPass: return mode.armed ? T(1.0) : model_.toe_forward(q, mode.side);
+      case kHipLock: return (control_.hip_lock && mode.armed && !mode.locked) ? x[5] : T(1.0);
+      case kHipLow: {
+        using std::cos;
+        return cos(x[0]) * model_.params().l1 * cos(x[1]) - falls_.min_hip_height;
+      }
+      case kRollLimit: return falls_.max_roll * falls_.max_roll - x[0] * x[0];
+      case kCounter: return control_.energy_feedback ? control_.ef.mu * x[4] + x[5] : T(1.0);
+    }
+    return T(1.0);
+  }
+  static void root_directions(int* dir) {
+    dir[kHeelStrike] = 0;
+    dir[kLegsPass] = 1;
+    dir[kHipLock] = 1;
+    dir[kHipLow] = -1;
+    dir[kRollLimit] = -1;
+    dir[kCounter] = 0;
+  }
+
+  // Heel strike: impact (Eq. 2), relabelling (Eq. 24), side switch (mirror).
+  template <class T>
+  StateT<T> reset(const StateT<T>& xm, const Mode& mode) const {
+    const Biped3dImpactResult<T> r = biped3d_impact<T>(model_, Vec3T<T>(xm.template head<3>()),
+                                                       Vec3T<T>(xm.template tail<3>()), mode.side);
+    StateT<T> xp;
+    xp << r.q_plus, r.qd_plus;
+    return xp;
+  }
+  ImpactOutcome<N> impact(const State& xm, const Mode& mode) const;
+  // Left/right mirror: y -> -y maps (q1, qd1) -> (-q1, -qd1) and swaps the support side.
+  static State mirror(const State& x) {
+    State y = x;
+    y[0] = -x[0];
+    y[3] = -x[3];
+    return y;
+  }
+  // Values recorded along trajectories, with their names.
+  static std::vector<std::string> channel_names();
+  void channels(double t, const State& x, const Mode& mode, double* out) const;
+  double hip_height(const State& x) const { return model_.hip_height(x.head<3>()); }
+
+ private:
+  Biped3d model_;
+  Biped3dControl control_;
+  FallLimits falls_;
+};
+
+}  // namespace stridemap

@@ -1,0 +1,53 @@
+// Discrete state of a walking step and the labelled outcomes of the hybrid simulation.
+//
+// Event semantics (written down once; every model follows them):
+//   legs pass   the swing toe moves ahead of the stance foot (toe_forward crosses 0 upward). It arms
+//               heel strike: before it, toe-ground contact is foot scuffing and is ignored (rigid
+//               legs without knees pass through the ground near mid-stance; Garcia et al. 1998).
+//   heel strike the first zero of the heel-strike function after arming, in either direction
+//               (downward for a toe coming down; upward for the planar rigid-leg convention where the
+//               toe re-emerges exactly at the inter-leg-angle condition).
+//   hip lock    (biped3d with tau_lock) the first upward zero of qd3 after arming: the end of the
+//               forward swing; from then on qd3 = 0 is a constraint until heel strike (Eqs. 19-21).
+//   falls       hip below a height, |q1| beyond a limit, no heel strike within a time limit.
+// A mode that starts exactly on a guard does not trigger it again: CVODES masks a root function
+// that is zero at the initial time until it moves away from zero, and after an impact the new step
+// starts disarmed anyway.
+#pragma once
+
+#include <string>
+
+namespace stridemap {
+
+struct Mode {
+  int side = 1;         // +1 right support, -1 left support (planar models: +1 always)
+  bool armed = false;   // legs have passed: heel strike may happen
+  bool locked = false;  // hip locked (biped3d with tau_lock)
+};
+
+enum class Outcome {
+  kWalking,           // every requested step completed
+  kHipTooLow,         // the hip fell below falls.min_hip_height
+  kRollLimit,         // |q1| exceeded falls.max_roll
+  kNoHeelStrike,      // no heel strike within falls.max_step_time
+  kIntegratorError,   // CVODES reported an error
+  kInvalidImpact,     // negative normal impulse or trailing foot pulled into the ground
+  kNonFinite,         // a state or a torque became NaN or infinite
+};
+
+inline const char* outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::kWalking: return "walking";
+    case Outcome::kHipTooLow: return "hip_too_low";
+    case Outcome::kRollLimit: return "roll_limit";
+    case Outcome::kNoHeelStrike: return "no_heel_strike";
+    case Outcome::kIntegratorError: return "integrator_error";
+    case Outcome::kInvalidImpact: return "invalid_impact";
+    case Outcome::kNonFinite: return "non_finite";
+  }
+  return "unknown";
+}
+
+inline const char* side_name(int side) { return side > 0 ? "right" : "left"; }
+
+}  // namespace stridemap

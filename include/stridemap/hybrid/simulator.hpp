@@ -1,0 +1,283 @@
+// Hybrid simulation of a walking system (Biped3dSystem, CompassGaitSystem, SimplestWalkerSystem):
+// one step is a sequence of continuous modes integrated by CVODES with root finding, separated by the
+// events of hybrid/events.hpp, and ended by heel strike (impact + relabelling) or a labelled fall.
+//
+// Optionally the step also returns its exact Jacobian d x+(next step) / d x0: forward sensitivities of
+// every mode composed with the saltation matrix of every event,
+//     S = D_Delta + (f+ - D_Delta f-) grad_h^T / (grad_h . f-),
+// with grad_h the event function's gradient, f- and f+ the vector fields before and after (f+ at step
+// time 0 after heel strike: time-dependent controllers restart their clock) and D_Delta the reset's
+// Jacobian (identity for arming and hip lock, automatic differentiation of the impact for heel strike).
+//
+// The system is a template parameter: no virtual call per right-hand side; state vectors are
+// fixed-size; nothing is allocated per step unless a recorder is attached.
+#pragma once
+
+#include <ceres/jet.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "stridemap/hybrid/cvodes_integrator.hpp"
+#include "stridemap/hybrid/events.hpp"
+
+namespace stridemap {
+
+// Samples along a trajectory: time, step index, mode, side, state, and the system's channels.
+struct TrajectoryRecorder {
+  double dt = 0.005;                 // sampling interval [model time units]
+  std::vector<std::string> columns;  // set by the simulator
+  std::vector<std::vector<double>> rows;
+  double time_offset = 0.0;          // global time at the start of the current step
+  int step_index = 0;
+};
+
+template <int N> struct StepResult {
+  using State = Eigen::Matrix<double, N, 1>;
+  Outcome outcome = Outcome::kWalking;
+  std::string detail;            // human-readable cause of a fall
+  double duration = 0.0;         // step time
+  double lock_time = -1.0;       // step time of the hip lock (-1: none)
+  double arm_time = -1.0;        // step time at which the legs passed
+  int counter_crossings = 0;     // zeros of the energy-feedback denominator
+  State x_start, x_minus, x_plus;
+  Mode mode_start, mode_minus, mode_plus;
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
+  double step_length = 0.0;
+  double kinetic_energy_loss = 0.0;
+  IntegratorStats stats;
+  bool has_jacobian = false;
+  Eigen::Matrix<double, N, N> jacobian;  // d x_plus / d x_start (exact: sensitivities + saltation)
+  int events = 0;                        // number of events handled (arming, lock, heel strike)
+};
+
+template <class System>
+class HybridSimulator {
+ public:
+  static constexpr int N = System::N;
+  using State = Eigen::Matrix<double, N, 1>;
+  using Jacobian = Eigen::Matrix<double, N, N>;
+  using Jet = ceres::Jet<double, N>;
+  using JetState = Eigen::Matrix<Jet, N, 1>;
+
+  HybridSimulator(const System& system, const IntegratorOptions& opt) : sys_(system), opt_(opt) {
+    System::root_directions(dirs_);
+    integ_ = std::make_unique<CvodesIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, opt);
+  }
+  const System& system() const { return sys_; }
+  System& system() { return sys_; }
+  const IntegratorOptions& options() const { return opt_; }
+
+  // One step from the post-impact state x0 (step time 0) to the next post-impact state.
+  StepResult<N> step(const State& x0, const Mode& m0, bool with_jacobian = false,
+                     TrajectoryRecorder* rec = nullptr) {
+    StepResult<N> res;
+    res.x_start = x0;
+    res.mode_start = m0;
+    if (with_jacobian) integ_->enable_sensitivities(&sens_cb);
+    const bool sens = with_jacobian;
+    integ_->set_sensitivities_active(sens);
+    stats_ = &res.stats;
+    first_segment_ = true;
+    Jacobian Phi = Jacobian::Identity();
+    State x = x0;
+    mode_ = m0;
+    mode_.armed = false;
+    mode_.locked = false;
+    double t = 0.0;
+    const double t_max = sys_.falls().max_step_time;
+    if (rec) start_recording(*rec);
+    bool restart = true;
+    double next_sample = 0.0;
+    while (true) {
+      if (restart) {
+        flush_stats();
+        if (!integ_->reinit(t, x.data(), sens ? Phi.data() : nullptr))
+          return fail(res, Outcome::kIntegratorError, integ_->last_error(), t, x);
+        restart = false;
+      }
+      if (rec && next_sample <= t + 1e-15) {
+        record(*rec, t, x);
+        next_sample = t + rec->dt;
+      }
+      const double tout = rec ? std::min(next_sample, t_max) : t_max;
+      double tr;
+      const auto status = integ_->advance(tout, tr, x.data());
+      if (status == CvodesIntegrator::Status::kError)
+        return fail(res, Outcome::kIntegratorError, integ_->last_error(), tr, x);
+      if (!x.allFinite()) return fail(res, Outcome::kNonFinite, "state is not finite", tr, x);
+      t = tr;
+      if (status == CvodesIntegrator::Status::kReachedTime) {
+        if (t >= t_max * (1.0 - 1e-14))
+          return fail(res, Outcome::kNoHeelStrike, "no heel strike within falls.max_step_time", t, x);
+        continue;  // a sampling time
+      }
+      // A root: take the most significant event (falls first, then heel strike, lock, arming).
+      const int* found = integ_->roots_found();
+      if (rec) record(*rec, t, x);
+      if (found[System::kHipLow]) return fail(res, Outcome::kHipTooLow, "hip below falls.min_hip_height", t, x);
+      if (found[System::kRollLimit]) return fail(res, Outcome::kRollLimit, "|q1| beyond falls.max_roll", t, x);
+      int event = -1;
+      for (int r : {int(System::kHeelStrike), int(System::kHipLock), int(System::kLegsPass)})
+        if (found[r]) {
+          event = r;
+          break;
+        }
+      if (event < 0) {  // only the counter (energy-feedback denominator) crossed: the field is smooth
+        if (found[System::kCounter]) ++res.counter_crossings;
+        continue;
+      }
+      if (found[System::kCounter]) ++res.counter_crossings;
+      ++res.events;
+      if (sens) {
+        double S[N * N];
+        if (!integ_->sensitivities(t, S)) return fail(res, Outcome::kIntegratorError, integ_->last_error(), t, x);
+        Phi = Eigen::Map<const Jacobian>(S);
+      }
+      if (event == System::kHeelStrike) {
+        const auto imp = sys_.impact(x, mode_);
+        res.duration = t;
+        res.x_minus = x;
+        res.mode_minus = mode_;
+        res.x_plus = imp.x_plus;
+        res.mode_plus = imp.mode_plus;
+        res.impulse = imp.impulse;
+        res.step_length = imp.step_length;
+        res.kinetic_energy_loss = imp.kinetic_energy_loss;
+        if (!imp.valid) return fail(res, Outcome::kInvalidImpact, imp.invalid_reason, t, x);
+        if (sens) {
+          const JetState xj = seed(x);
+          const JetState xpj = sys_.template reset<Jet>(xj, mode_);
+          const Jacobian D = jacobian_of(xpj);
+          Phi = saltation(event, t, x, mode_, 0.0, imp.x_plus, imp.mode_plus, D) * Phi;
+          res.jacobian = Phi;
+          res.has_jacobian = true;
+        }
+        if (rec) {
+          rec->time_offset += t;
+          rec->step_index += 1;
+        }
+        flush_stats();
+        return res;
+      }
+      Mode after = mode_;
+      State xa = x;
+      if (event == System::kLegsPass) {
+        after.armed = true;
+        res.arm_time = t;
+      } else {  // hip lock: qd3 = 0 from now on
+        after.locked = true;
+        xa[N - 1] = 0.0;
+        res.lock_time = t;
+      }
+      if (sens) Phi = saltation(event, t, x, mode_, t, xa, after, Jacobian::Identity()) * Phi;
+      mode_ = after;
+      x = xa;
+      restart = true;
+    }
+  }
+
+  // Number of right-hand-side evaluations is in StepResult::stats.
+  static JetState seed(const State& x) {
+    JetState xj;
+    for (int i = 0; i < N; ++i) xj[i] = Jet(x[i], i);
+    return xj;
+  }
+  static Jacobian jacobian_of(const JetState& y) {
+    Jacobian J;
+    for (int i = 0; i < N; ++i) J.row(i) = y[i].v.transpose();
+    return J;
+  }
+  // Jacobian of the closed-loop vector field at (t, x) in a mode (automatic differentiation).
+  Jacobian field_jacobian(double t, const State& x, const Mode& m) const {
+    JetState xd;
+    sys_.template rhs<Jet>(t, seed(x), m, xd);
+    return jacobian_of(xd);
+  }
+  State field(double t, const State& x, const Mode& m) const {
+    State xd;
+    sys_.template rhs<double>(t, x, m, xd);
+    return xd;
+  }
+
+ private:
+  Jacobian saltation(int root, double t_minus, const State& xm, const Mode& mm, double t_plus, const State& xp,
+                     const Mode& mp, const Jacobian& D) const {
+    const Jet h = sys_.template guard<Jet>(root, seed(xm), mm);
+    const Eigen::Matrix<double, N, 1> grad = h.v;
+    const State fm = field(t_minus, xm, mm), fp = field(t_plus, xp, mp);
+    const double rate = grad.dot(fm);
+    return D + (fp - D * fm) * grad.transpose() / rate;
+  }
+
+  StepResult<N>& fail(StepResult<N>& res, Outcome o, const std::string& detail, double t, const State& x) {
+    flush_stats();
+    res.outcome = o;
+    res.detail = detail;
+    res.duration = t;
+    res.x_minus = x;
+    res.mode_minus = mode_;
+    return res;
+  }
+
+  // Adds the finished segment's counters (CVODES counts from the last reinit).
+  void flush_stats() {
+    if (!first_segment_) stats_->add(integ_->stats());
+    first_segment_ = false;
+  }
+
+  void start_recording(TrajectoryRecorder& rec) {
+    if (!rec.columns.empty()) return;
+    rec.columns = {"t", "step", "step_time", "locked", "side"};
+    for (const std::string& c : System::coordinate_names()) rec.columns.push_back(c);
+    for (const std::string& c : System::channel_names()) rec.columns.push_back(c);
+  }
+  void record(TrajectoryRecorder& rec, double t, const State& x) {
+    std::vector<double> row = {rec.time_offset + t, double(rec.step_index), t, mode_.locked ? 1.0 : 0.0,
+                               double(mode_.side)};
+    for (int i = 0; i < N; ++i) row.push_back(x[i]);
+    const size_t k = row.size();
+    row.resize(k + System::channel_names().size());
+    sys_.channels(t, x, mode_, row.data() + k);
+    rec.rows.push_back(std::move(row));
+  }
+
+  static int rhs_cb(double t, N_Vector y, N_Vector ydot, void* ud) {
+    const auto* self = static_cast<const HybridSimulator*>(ud);
+    const Eigen::Map<const State> x(N_VGetArrayPointer(y));
+    Eigen::Map<State> xd(N_VGetArrayPointer(ydot));
+    State out;
+    self->sys_.template rhs<double>(t, State(x), self->mode_, out);
+    xd = out;
+    return out.allFinite() ? 0 : 1;  // recoverable: CVODES retries with a smaller step
+  }
+  static int root_cb(double, N_Vector y, double* g, void* ud) {
+    const auto* self = static_cast<const HybridSimulator*>(ud);
+    const Eigen::Map<const State> xm(N_VGetArrayPointer(y));
+    const State x = xm;
+    for (int i = 0; i < System::kRoots; ++i) g[i] = self->sys_.template guard<double>(i, x, self->mode_);
+    return 0;
+  }
+  static int sens_cb(int ns, double t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot, void* ud, N_Vector,
+                     N_Vector) {
+    const auto* self = static_cast<const HybridSimulator*>(ud);
+    const State x = Eigen::Map<const State>(N_VGetArrayPointer(y));
+    const Jacobian J = self->field_jacobian(t, x, self->mode_);
+    for (int j = 0; j < ns; ++j)
+      Eigen::Map<State>(N_VGetArrayPointer(ySdot[j])) = J * Eigen::Map<const State>(N_VGetArrayPointer(yS[j]));
+    return J.allFinite() ? 0 : 1;
+  }
+
+  System sys_;
+  IntegratorOptions opt_;
+  int dirs_[System::kRoots];
+  Mode mode_;
+  std::unique_ptr<CvodesIntegrator> integ_;
+  IntegratorStats* stats_ = nullptr;
+  bool first_segment_ = true;
+};
+
+}  // namespace stridemap

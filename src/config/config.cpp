@@ -1,0 +1,266 @@
+// YAML loading, flattening, overrides and validation of configuration values (see the header).
+#include "stridemap/config/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace stridemap {
+
+namespace {
+
+std::string unknown_key_message(const std::string& key) {
+  return "unknown config key '" + key + "' (did you mean '" + nearest_parameter(key) + "'?)";
+}
+
+double parse_number(const std::string& key, const YAML::Node& n) {
+  if (!n.IsScalar()) throw ConfigError(key + ": expected a number");
+  const std::string s = n.Scalar();
+  // YAML's .nan / .inf and plain nan are all rejected below as non-finite.
+  try {
+    size_t pos = 0;
+    const std::string t = (s == ".nan" || s == ".NaN" || s == ".NAN") ? "nan" : s;
+    const double v = std::stod(t, &pos);
+    if (pos != t.size()) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    throw ConfigError(key + ": expected a number, got '" + s + "'");
+  }
+}
+
+ConfigValue node_to_value(const std::string& key, const YAML::Node& n) {
+  const ParamSpec* spec = find_parameter(key);
+  if (!spec) throw ConfigError(unknown_key_message(key));
+  switch (spec->type) {
+    case ParamType::kNumber:
+    case ParamType::kInteger:
+      return parse_number(key, n);
+    case ParamType::kString:
+      if (!n.IsScalar()) throw ConfigError(key + ": expected a string");
+      return n.Scalar();
+    case ParamType::kVector: {
+      if (!n.IsSequence()) throw ConfigError(key + ": expected a list of numbers, e.g. [0.0, -0.19, 0.38]");
+      std::vector<double> v;
+      for (size_t i = 0; i < n.size(); ++i) v.push_back(parse_number(key + "[" + std::to_string(i) + "]", n[i]));
+      return v;
+    }
+    case ParamType::kStringList: {
+      std::vector<std::string> v;
+      if (n.IsScalar()) {
+        v.push_back(n.Scalar());
+      } else if (n.IsSequence()) {
+        for (size_t i = 0; i < n.size(); ++i) {
+          if (!n[i].IsScalar()) throw ConfigError(key + ": expected a list of names");
+          v.push_back(n[i].Scalar());
+        }
+      } else if (!n.IsNull()) {
+        throw ConfigError(key + ": expected a list of names");
+      }
+      return v;
+    }
+  }
+  throw ConfigError(key + ": unsupported type");
+}
+
+void flatten(const YAML::Node& node, const std::string& prefix, std::map<std::string, YAML::Node>& out) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string k = kv.first.as<std::string>();
+      const std::string key = prefix.empty() ? k : prefix + "." + k;
+      // a map value is a section unless the key itself is a parameter
+      if (kv.second.IsMap() && !find_parameter(key)) {
+        flatten(kv.second, key, out);
+      } else {
+        out[key] = kv.second;
+      }
+    }
+  } else if (!node.IsNull()) {
+    throw ConfigError("config must be a YAML mapping of sections (model:, ground:, control: ...)");
+  }
+}
+
+}  // namespace
+
+std::string format_value(const ConfigValue& v) {
+  std::ostringstream o;
+  o.precision(17);
+  if (const double* d = std::get_if<double>(&v)) {
+    o << *d;
+  } else if (const std::string* s = std::get_if<std::string>(&v)) {
+    o << *s;
+  } else if (const auto* vd = std::get_if<std::vector<double>>(&v)) {
+    o << "[";
+    for (size_t i = 0; i < vd->size(); ++i) o << (i ? ", " : "") << (*vd)[i];
+    o << "]";
+  } else if (const auto* vs = std::get_if<std::vector<std::string>>(&v)) {
+    o << "[";
+    for (size_t i = 0; i < vs->size(); ++i) o << (i ? ", " : "") << (*vs)[i];
+    o << "]";
+  }
+  return o.str();
+}
+
+void Config::validate(const std::string& key, ConfigValue& v) const {
+  const ParamSpec* spec = find_parameter(key);
+  if (!spec) throw ConfigError(unknown_key_message(key));
+  auto check_number = [&](const std::string& name, double x) {
+    if (!std::isfinite(x)) throw ConfigError(name + ": value must be finite (got " + std::to_string(x) + ")");
+    if (x < spec->min || x > spec->max) {
+      std::ostringstream o;
+      o << name << ": value " << x << " is out of bounds [" << spec->min << ", " << spec->max << "]";
+      throw ConfigError(o.str());
+    }
+  };
+  switch (spec->type) {
+    case ParamType::kNumber:
+      check_number(key, std::get<double>(v));
+      break;
+    case ParamType::kInteger: {
+      const double x = std::get<double>(v);
+      check_number(key, x);
+      if (x != std::floor(x)) throw ConfigError(key + ": expected an integer");
+      break;
+    }
+    case ParamType::kString: {
+      const std::string& s = std::get<std::string>(v);
+      if (!spec->choices.empty() && std::find(spec->choices.begin(), spec->choices.end(), s) == spec->choices.end()) {
+        std::string c;
+        for (size_t i = 0; i < spec->choices.size(); ++i) c += (i ? " | " : "") + spec->choices[i];
+        throw ConfigError(key + ": '" + s + "' is not one of " + c);
+      }
+      break;
+    }
+    case ParamType::kVector: {
+      const auto& vd = std::get<std::vector<double>>(v);
+      for (size_t i = 0; i < vd.size(); ++i) check_number(key + "[" + std::to_string(i) + "]", vd[i]);
+      break;
+    }
+    case ParamType::kStringList: {
+      for (const std::string& s : std::get<std::vector<std::string>>(v))
+        if (std::find(spec->choices.begin(), spec->choices.end(), s) == spec->choices.end()) {
+          std::string c;
+          for (size_t i = 0; i < spec->choices.size(); ++i) c += (i ? ", " : "") + spec->choices[i];
+          throw ConfigError(key + ": unknown term '" + s + "' (known: " + c + ")");
+        }
+      break;
+    }
+  }
+}
+
+Config Config::from_yaml_text(const std::string& text, const std::string& origin) {
+  Config c;
+  c.origin_ = origin;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  std::map<std::string, YAML::Node> flat;
+  flatten(root, "", flat);
+  for (const auto& [key, node] : flat) {
+    ConfigValue v = node_to_value(key, node);
+    c.validate(key, v);
+    c.values_[key] = std::move(v);
+  }
+  return c;
+}
+
+Config Config::from_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read config file '" + path + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return from_yaml_text(ss.str(), path);
+}
+
+void Config::set(const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) throw ConfigError("--set expects KEY=VALUE, got '" + assignment + "'");
+  const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  if (!find_parameter(key)) throw ConfigError(unknown_key_message(key));
+  YAML::Node n;
+  try {
+    n = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(key + ": cannot parse value '" + text + "': " + e.msg);
+  }
+  ConfigValue v = node_to_value(key, n);
+  validate(key, v);
+  values_[key] = std::move(v);
+}
+
+void Config::set_value(const std::string& key, const ConfigValue& value) {
+  ConfigValue v = value;
+  validate(key, v);
+  values_[key] = std::move(v);
+}
+
+namespace {
+const ParamSpec& spec_or_throw(const std::string& key) {
+  const ParamSpec* s = find_parameter(key);
+  if (!s) throw std::logic_error("internal: unregistered key " + key);
+  return *s;
+}
+}  // namespace
+
+double Config::number(const std::string& key) const {
+  const ParamSpec& s = spec_or_throw(key);
+  auto it = values_.find(key);
+  if (it != values_.end()) return std::get<double>(it->second);
+  return std::stod(s.default_text);
+}
+
+long Config::integer(const std::string& key) const { return static_cast<long>(number(key)); }
+
+std::string Config::string(const std::string& key) const {
+  const ParamSpec& s = spec_or_throw(key);
+  auto it = values_.find(key);
+  if (it != values_.end()) return std::get<std::string>(it->second);
+  return s.default_text;
+}
+
+std::vector<double> Config::vector(const std::string& key) const {
+  spec_or_throw(key);
+  auto it = values_.find(key);
+  if (it == values_.end()) throw ConfigError(key + ": required but not set");
+  return std::get<std::vector<double>>(it->second);
+}
+
+std::vector<double> Config::vector(const std::string& key, size_t n) const {
+  std::vector<double> v = vector(key);
+  if (v.size() != n)
+    throw ConfigError(key + ": expected " + std::to_string(n) + " values for model.type " + string("model.type") +
+                      ", got " + std::to_string(v.size()));
+  return v;
+}
+
+std::optional<std::vector<double>> Config::optional_vector(const std::string& key, size_t n) const {
+  if (!has(key)) return std::nullopt;
+  return vector(key, n);
+}
+
+std::vector<std::string> Config::string_list(const std::string& key) const {
+  spec_or_throw(key);
+  auto it = values_.find(key);
+  if (it != values_.end()) return std::get<std::vector<std::string>>(it->second);
+  return {};
+}
+
+std::map<std::string, std::string> Config::effective_values() const {
+  std::map<std::string, std::string> out;
+  for (const ParamSpec& p : parameter_table()) {
+    auto it = values_.find(p.key);
+    if (it != values_.end()) {
+      out[p.key] = format_value(it->second);
+    } else if (p.has_default) {
+      out[p.key] = p.default_text;
+    }
+  }
+  return out;
+}
+
+}  // namespace stridemap

@@ -1,0 +1,56 @@
+// biped3d closed loop: heel-strike outcome with validity checks, and trajectory channels.
+#include "stridemap/hybrid/biped3d_system.hpp"
+
+#include <cmath>
+
+namespace stridemap {
+
+ImpactOutcome<6> Biped3dSystem::impact(const State& xm, const Mode& mode) const {
+  const Eigen::Vector3d q = xm.head<3>(), qd = xm.tail<3>();
+  const Biped3dImpactResult<double> r = biped3d_impact<double>(model_, q, qd, mode.side);
+  ImpactOutcome<6> out;
+  out.x_plus << r.q_plus, r.qd_plus;
+  out.mode_plus = Mode{r.side_plus, false, false};
+  out.impulse = r.impulse;
+  out.step_length = model_.toe_forward(q, mode.side);
+  out.kinetic_energy_loss = model_.kinetic_energy(q, qd, mode.side) -
+                            model_.kinetic_energy(Eigen::Vector3d(r.q_plus), Eigen::Vector3d(r.qd_plus), r.side_plus);
+  // Validity: the ground can only push (F_z >= 0), and the trailing foot must leave the ground.
+  const double tol = 1e-9;
+  if (r.impulse[2] < -tol) {
+    out.valid = false;
+    out.invalid_reason = "negative normal impulse at heel strike";
+  } else if (r.trailing_foot_velocity[2] < -tol) {
+    out.valid = false;
+    out.invalid_reason = "trailing foot would be pulled into the ground";
+  }
+  return out;
+}
+
+std::vector<std::string> Biped3dSystem::channel_names() {
+  std::vector<std::string> n;
+  for (const char* term : {"tau_dcp", "tau_g", "tau_ef", "tau_lock", "tau_roll", "tau"})
+    for (int i = 1; i <= 3; ++i) n.push_back(std::string(term) + std::to_string(i));
+  for (const char* c : {"energy", "pitch_energy", "com_x", "com_y", "com_z", "toe_height", "ef_denominator"})
+    n.push_back(c);
+  return n;
+}
+
+void Biped3dSystem::channels(double t, const State& x, const Mode& mode, double* out) const {
+  State xd;
+  Biped3dTorques tq;
+  rhs<double>(t, x, mode, xd, &tq);
+  const Eigen::Vector3d terms[] = {tq.dcp, tq.g, tq.ef, tq.lock, tq.roll, tq.total()};
+  int k = 0;
+  for (const Eigen::Vector3d& v : terms)
+    for (int i = 0; i < 3; ++i) out[k++] = v[i];
+  const Eigen::Vector3d q = x.head<3>(), qd = x.tail<3>();
+  out[k++] = model_.kinetic_energy(q, qd, mode.side) + model_.potential_energy(q, mode.side);
+  out[k++] = model_.pitch_energy(q, qd, mode.side);
+  const Eigen::Vector3d c = model_.com(q, mode.side);
+  for (int i = 0; i < 3; ++i) out[k++] = c[i];
+  out[k++] = model_.toe_height(q, mode.side);
+  out[k++] = tq.ef_denominator;
+}
+
+}  // namespace stridemap
