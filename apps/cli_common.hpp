@@ -37,5 +37,7 @@ int run_model(const CommonOptions& o, const std::string& q, const std::string& q
 int run_impact(const CommonOptions& o, const std::string& q, const std::string& qd, const std::string& side,
                bool inverse);
 int run_simulate(const CommonOptions& o, long steps, const std::string& out_dir);
+int run_design(const CommonOptions& o, const std::string& free_keys, const std::string& targets, bool guess_by_sim);
+int run_analyze(const CommonOptions& o, const std::string& markdown_path, const std::string& method);
 
 }  // namespace stridemap::cli

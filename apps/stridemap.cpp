@@ -1,5 +1,7 @@
 // stridemap: command-line entry point. Each subcommand has --help; bad input exits with code 2 and a
 // message naming the config key or option; numerical failures are reported as labelled outcomes.
+#include <glog/logging.h>
+
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -8,6 +10,9 @@ using namespace stridemap;
 using namespace stridemap::cli;
 
 int main(int argc, char** argv) {
+  // Ceres logs through glog; its messages duplicate our labelled outcomes.
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_minloglevel = 3;
   CLI::App app{"stridemap: stride-to-stride return maps, limit cycles and stability of walking models"};
   app.require_subcommand(1);
 
@@ -35,6 +40,23 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"left", "right"}));
   impact->add_flag("--inverse", inverse, "pre-impact rates from post-impact ones (the paper's Eq. 25)");
 
+  CommonOptions an_o;
+  std::string md_path, method;
+  auto* analyze = app.add_subcommand("analyze", "limit cycle, Floquet multipliers and stability report");
+  add_common(analyze, an_o);
+  analyze->add_option("--markdown", md_path, "also write the report as Markdown to this file");
+  analyze->add_option("--method", method, "fixed-point method: single | multiple (shooting)")
+      ->check(CLI::IsMember({"single", "multiple"}));
+
+  CommonOptions de_o;
+  std::string free_keys, targets;
+  bool guess_sim = false;
+  auto* design = app.add_subcommand("design", "solve for free parameters so that the limit cycle hits targets");
+  add_common(design, de_o);
+  design->add_option("--free", free_keys, "comma-separated numeric config keys to solve for")->required();
+  design->add_option("--target", targets, "comma-separated FEATURE=VALUE (q2=-0.19,step_time=0.725)")->required();
+  design->add_flag("--guess-by-simulation", guess_sim, "start from the state after 20 map iterations");
+
   bool markdown = false;
   auto* keys = app.add_subcommand("keys", "list every config key with units, default, bounds and meaning");
   keys->add_flag("--markdown", markdown, "print as a Markdown table");
@@ -46,6 +68,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sim) return run_simulate(sim_o, steps, out_dir);
+    if (*design) return run_design(de_o, free_keys, targets, guess_sim);
+    if (*analyze) return run_analyze(an_o, md_path, method);
     if (*model) return run_model(model_o, q, qd, side);
     if (*impact) return run_impact(impact_o, q, qd, side, inverse);
     if (*keys) {

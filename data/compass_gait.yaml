@@ -9,7 +9,7 @@ model:
 ground:
   slope: 0.0523598775598   # 3 deg
 initial:
-  q: [-0.22, 0.44]
-  qd: [1.1, -0.4]
+  q: [-0.271, 0.542]
+  qd: [1.092, -0.715]
 simulate:
   steps: 20

@@ -10,6 +10,13 @@
 
 namespace stridemap {
 
+namespace {
+// SUNDIALS prints errors to stderr by default; we keep the message and report a labelled outcome.
+void keep_error(int, const char* module, const char* function, char* msg, void* user) {
+  *static_cast<std::string*>(user) = std::string(module) + " " + function + ": " + msg;
+}
+}  // namespace
+
 CvodesIntegrator::CvodesIntegrator(int n, int n_roots, CVRhsFn rhs, CVRootFn roots, const int* root_dirs,
                                    void* user_data, const IntegratorOptions& opt)
     : n_(n), n_roots_(n_roots), opt_(opt) {
@@ -23,6 +30,7 @@ CvodesIntegrator::CvodesIntegrator(int n, int n_roots, CVRhsFn rhs, CVRootFn roo
   if (!mem_) throw std::runtime_error("CVodeCreate failed");
   bool ok = check(CVodeInit(mem_, rhs, 0.0, y_), "CVodeInit") &&
             check(CVodeSetUserData(mem_, user_data), "CVodeSetUserData") &&
+            check(CVodeSetErrHandlerFn(mem_, keep_error, &sundials_message_), "CVodeSetErrHandlerFn") &&
             check(CVodeSStolerances(mem_, opt.rtol, opt.atol), "CVodeSStolerances") &&
             check(CVodeSetMaxNumSteps(mem_, opt.max_steps), "CVodeSetMaxNumSteps");
   if (ok && opt.max_order > 0) ok = check(CVodeSetMaxOrd(mem_, opt.max_order), "CVodeSetMaxOrd");
@@ -99,6 +107,7 @@ CvodesIntegrator::Status CvodesIntegrator::advance(double tout, double& t, doubl
   }
   if (flag < 0) {
     check(flag, "CVode");
+    if (!sundials_message_.empty()) error_ += " (" + sundials_message_ + ")";
     return Status::kError;
   }
   return Status::kReachedTime;

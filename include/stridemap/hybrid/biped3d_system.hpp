@@ -139,8 +139,11 @@ class Biped3dSystem {
     }
     return T(1.0);
   }
+  // biped3d: heel strike is a touchdown, the toe height crossing zero downward. A toe below the
+  // ground when the legs pass (roll toward the swing side) re-emerges first; that upward crossing
+  // is the end of scuffing, not a heel strike.
   static void root_directions(int* dir) {
-    dir[kHeelStrike] = 0;
+    dir[kHeelStrike] = -1;
     dir[kLegsPass] = 1;
     dir[kHipLock] = 1;
     dir[kHipLow] = -1;

@@ -82,6 +82,7 @@ class CvodesIntegrator {
   int root_info_[16] = {0};
   IntegratorOptions opt_;
   std::string error_;
+  std::string sundials_message_;
 };
 
 }  // namespace stridemap

@@ -4,9 +4,12 @@
 //   legs pass   the swing toe moves ahead of the stance foot (toe_forward crosses 0 upward). It arms
 //               heel strike: before it, toe-ground contact is foot scuffing and is ignored (rigid
 //               legs without knees pass through the ground near mid-stance; Garcia et al. 1998).
-//   heel strike the first zero of the heel-strike function after arming, in either direction
-//               (downward for a toe coming down; upward for the planar rigid-leg convention where the
-//               toe re-emerges exactly at the inter-leg-angle condition).
+//   heel strike the first zero of the heel-strike function after arming. biped3d: the toe height
+//               crossing zero downward (a touchdown; a toe that was below the ground at arming, because
+//               the body rolled toward the swing side, first re-emerges, and that is not a heel strike).
+//               Planar models: either direction, the rigid-leg convention of Goswami and Garcia in
+//               which the swing toe, below the ground between mid-stance and heel strike, reaches it
+//               exactly at the inter-leg-angle condition.
 //   hip lock    (biped3d with tau_lock) the first upward zero of qd3 after arming: the end of the
 //               forward swing; from then on qd3 = 0 is a constraint until heel strike (Eqs. 19-21).
 //   falls       hip below a height, |q1| beyond a limit, no heel strike within a time limit.

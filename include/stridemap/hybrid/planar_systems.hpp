@@ -54,7 +54,11 @@ class CompassGaitSystem {
       default: return T(1.0);
     }
   }
-  static void root_directions(int* dir) { Biped3dSystem::root_directions(dir); }
+  // planar rigid legs: heel strike at the inter-leg-angle condition, from either side (hybrid/events.hpp)
+  static void root_directions(int* dir) {
+    Biped3dSystem::root_directions(dir);
+    dir[kHeelStrike] = 0;
+  }
   template <class T>
   StateT<T> reset(const StateT<T>& xm, const Mode&) const {
     StateT<T> xp;
@@ -108,7 +112,11 @@ class SimplestWalkerSystem {
       default: return T(1.0);
     }
   }
-  static void root_directions(int* dir) { Biped3dSystem::root_directions(dir); }
+  // planar rigid legs: heel strike at the inter-leg-angle condition, from either side (hybrid/events.hpp)
+  static void root_directions(int* dir) {
+    Biped3dSystem::root_directions(dir);
+    dir[kHeelStrike] = 0;
+  }
   template <class T>
   StateT<T> reset(const StateT<T>& xm, const Mode&) const {
     StateT<T> xp;

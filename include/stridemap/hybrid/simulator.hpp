@@ -3,11 +3,13 @@
 // events of hybrid/events.hpp, and ended by heel strike (impact + relabelling) or a labelled fall.
 //
 // Optionally the step also returns its exact Jacobian d x+(next step) / d x0: forward sensitivities of
-// every mode composed with the saltation matrix of every event,
+// every mode composed with the saltation matrix of every event inside the step,
 //     S = D_Delta + (f+ - D_Delta f-) grad_h^T / (grad_h . f-),
-// with grad_h the event function's gradient, f- and f+ the vector fields before and after (f+ at step
-// time 0 after heel strike: time-dependent controllers restart their clock) and D_Delta the reset's
-// Jacobian (identity for arming and hip lock, automatic differentiation of the impact for heel strike).
+// with grad_h the event function's gradient, f- and f+ the vector fields before and after the event
+// (at the same step time) and D_Delta the reset's Jacobian (identity for arming and hip lock), and at
+// the heel strike that ends the step, D_impact (I - f- grad_h^T / (grad_h . f-)): the step stops at
+// the event, so no flow follows it (D_impact by automatic differentiation of the impact). The next
+// step starts its own clock at 0, so time-dependent controllers need no further term.
 //
 // The system is a template parameter: no virtual call per right-hand side; state vectors are
 // fixed-size; nothing is allocated per step unless a recorder is attached.
@@ -152,7 +154,7 @@ class HybridSimulator {
           const JetState xj = seed(x);
           const JetState xpj = sys_.template reset<Jet>(xj, mode_);
           const Jacobian D = jacobian_of(xpj);
-          Phi = saltation(event, t, x, mode_, 0.0, imp.x_plus, imp.mode_plus, D) * Phi;
+          Phi = D * terminal_projection(event, t, x, mode_) * Phi;
           res.jacobian = Phi;
           res.has_jacobian = true;
         }
@@ -204,6 +206,16 @@ class HybridSimulator {
   }
 
  private:
+  // The step ends at heel strike, so its final time is the event time itself: the state just after
+  // impact is Delta(x(tau(x0))) and d/dx0 = D_Delta (I - f- grad_h^T / (grad_h . f-)) Phi. (The
+  // saltation matrix proper, with f+, belongs to events after which the flow goes on.)
+  Jacobian terminal_projection(int root, double t, const State& xm, const Mode& mm) const {
+    const Jet h = sys_.template guard<Jet>(root, seed(xm), mm);
+    const Eigen::Matrix<double, N, 1> grad = h.v;
+    const State fm = field(t, xm, mm);
+    return Jacobian::Identity() - fm * grad.transpose() / grad.dot(fm);
+  }
+
   Jacobian saltation(int root, double t_minus, const State& xm, const Mode& mm, double t_plus, const State& xp,
                      const Mode& mp, const Jacobian& D) const {
     const Jet h = sys_.template guard<Jet>(root, seed(xm), mm);

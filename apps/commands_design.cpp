@@ -1,0 +1,80 @@
+// `stridemap design`: recover unstated parameters by solving for a limit cycle with given features,
+// then report the stability of the designed gait.
+#include <iostream>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "stridemap/fixedpoint/design.hpp"
+#include "stridemap/report/stability_report.hpp"
+
+namespace stridemap::cli {
+
+namespace {
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, sep))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+}  // namespace
+
+int run_design(const CommonOptions& o, const std::string& free_s, const std::string& target_s, bool guess_by_sim) {
+  const Config c = load_config(o);
+  const std::vector<std::string> keys = split(free_s, ',');
+  std::vector<DesignTarget> targets;
+  for (const std::string& t : split(target_s, ',')) {
+    const size_t eq = t.find('=');
+    if (eq == std::string::npos) throw ConfigError("--target: expected FEATURE=VALUE, got '" + t + "'");
+    DesignTarget d;
+    d.feature = t.substr(0, eq);
+    d.value = parse_vector("--target " + d.feature, t.substr(eq + 1), 1)[0];
+    targets.push_back(d);
+  }
+  if (keys.empty()) throw ConfigError("--free: name at least one config key");
+  std::unique_ptr<ReturnMap> map = make_return_map(c);
+  Eigen::VectorXd guess = map->initial_state();
+  if (guess_by_sim) guess = guess_by_iteration(*map, guess, 20);
+  const DesignResult r = design_gait(*map, guess, keys, targets);
+  json j;
+  j["converged"] = r.converged;
+  j["reason"] = r.reason;
+  j["iterations"] = r.iterations;
+  j["residual"] = r.residual;
+  json p = json::object();
+  for (size_t i = 0; i < keys.size(); ++i) p[keys[i]] = r.parameters[i];
+  j["parameters"] = p;
+  j["fixed_point"] = vec_json(r.x);
+  json a = json::object();
+  for (const auto& [f, v] : r.achieved) a[f] = v;
+  j["achieved"] = a;
+  if (r.converged) {
+    // the stability of the designed gait, starting from the designed cycle
+    Config c2 = c;
+    for (size_t i = 0; i < keys.size(); ++i) c2.set_value(keys[i], r.parameters[i]);
+    const int nq = map->dim() / 2;
+    c2.set_value("initial.q", std::vector<double>(r.x.data(), r.x.data() + nq));
+    c2.set_value("initial.qd", std::vector<double>(r.x.data() + nq, r.x.data() + 2 * nq));
+    std::unique_ptr<ReturnMap> m2 = make_return_map(c2);
+    const StabilityAnalysis s = analyze_stability(*m2, AnalyzeOptions{});
+    j["stability"] = report_json(*m2, s);
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+    return r.converged ? 0 : 1;
+  }
+  std::cout << "stridemap design: " << (r.converged ? "converged" : "FAILED") << " (" << r.reason << ", "
+            << r.iterations << " iterations)\n";
+  std::cout.precision(12);
+  for (size_t i = 0; i < keys.size(); ++i) std::cout << "  " << keys[i] << " = " << r.parameters[i] << "\n";
+  for (const auto& [f, v] : r.achieved) std::cout << "  achieved " << f << " = " << v << "\n";
+  std::cout << "  fixed point: " << r.x.transpose() << "\n";
+  if (r.converged) {
+    std::cout << "  designed gait: " << j["stability"]["verdict"].get<std::string>() << ", spectral radius "
+              << j["stability"]["spectral_radius"].dump() << "\n";
+  }
+  return r.converged ? 0 : 1;
+}
+
+}  // namespace stridemap::cli

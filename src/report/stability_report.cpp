@@ -1,0 +1,314 @@
+// Stability analysis and its reports (see the header).
+#include "stridemap/report/stability_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+namespace stridemap {
+
+using nlohmann::json;
+
+namespace {
+
+json multiplier_json(const Multiplier& m) {
+  return json{{"re", m.value.real()}, {"im", m.value.imag()}, {"abs", m.abs()}, {"angle", m.angle()}};
+}
+
+json vector_named(const Eigen::VectorXcd& v, const std::vector<std::string>& names) {
+  json j = json::array();
+  for (int i = 0; i < v.size(); ++i)
+    j.push_back({{"coordinate", names[i]}, {"re", v[i].real()}, {"im", v[i].imag()}});
+  return j;
+}
+
+json vec(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+// Mean mechanical power and peak torque of each control term along one map evaluation.
+json control_figures(ReturnMap& map, const Eigen::VectorXd& x, double dt, double period) {
+  std::vector<std::string> cols;
+  std::vector<std::vector<double>> rows;
+  map.trajectory(x, dt, cols, rows);
+  auto col = [&](const std::string& name) -> int {
+    auto it = std::find(cols.begin(), cols.end(), name);
+    return it == cols.end() ? -1 : int(it - cols.begin());
+  };
+  json out = json::object();
+  if (col("tau_dcp1") < 0 || rows.size() < 2) return out;
+  const int iqd = col("qd1"), it = col("t");
+  for (const char* term : {"tau_dcp", "tau_g", "tau_ef", "tau_lock", "tau_roll", "tau"}) {
+    const int c0 = col(std::string(term) + "1");
+    double work = 0.0, abs_work = 0.0, peak = 0.0;
+    std::array<double, 3> peak_joint{0, 0, 0};
+    auto power = [&](const std::vector<double>& r) {
+      double p = 0.0;
+      for (int i = 0; i < 3; ++i) p += r[c0 + i] * r[iqd + i];
+      return p;
+    };
+    for (size_t k = 0; k < rows.size(); ++k) {
+      for (int i = 0; i < 3; ++i) {
+        peak_joint[i] = std::max(peak_joint[i], std::abs(rows[k][c0 + i]));
+        peak = std::max(peak, std::abs(rows[k][c0 + i]));
+      }
+      if (k == 0) continue;
+      const double h = rows[k][it] - rows[k - 1][it];
+      if (h <= 0) continue;  // event rows repeat a time
+      work += 0.5 * h * (power(rows[k]) + power(rows[k - 1]));
+      abs_work += 0.5 * h * (std::abs(power(rows[k])) + std::abs(power(rows[k - 1])));
+    }
+    out[term] = {{"mean_power", work / period},
+                 {"mean_absolute_power", abs_work / period},
+                 {"peak_torque", peak},
+                 {"peak_torque_per_joint", peak_joint}};
+  }
+  return out;
+}
+
+}  // namespace
+
+StabilityAnalysis analyze_stability(ReturnMap& map, const AnalyzeOptions& opt) {
+  StabilityAnalysis a;
+  a.attempts = json::array();
+  const Eigen::VectorXd x0 = map.initial_state();
+  auto attempt = [&](const std::string& label, const Eigen::VectorXd& guess, const std::string& method) {
+    FixedPointOptions fo = opt.fixed_point;
+    fo.method = method;
+    FixedPointResult r = find_fixed_point(map, guess, fo);
+    a.attempts.push_back({{"guess", label},
+                          {"method", method},
+                          {"converged", r.converged},
+                          {"residual", r.residual},
+                          {"iterations", r.iterations},
+                          {"reason", r.reason}});
+    return r;
+  };
+  a.fixed_point = attempt("config initial state", x0, opt.fixed_point.method);
+  if (!a.fixed_point.converged) {
+    bool ok = false;
+    const Eigen::VectorXd g = guess_by_iteration(map, x0, opt.guess_iterations, &ok);
+    if (ok) a.fixed_point = attempt("simulation, " + std::to_string(opt.guess_iterations) + " map iterations", g,
+                                    opt.fixed_point.method);
+  }
+  if (!a.fixed_point.converged && map.steps_per_evaluation() > 1 && opt.fixed_point.method != "multiple")
+    a.fixed_point = attempt("config initial state", x0, "multiple");
+  a.converged = a.fixed_point.converged;
+  if (!a.converged) {
+    a.verdict = "no limit cycle found";
+    a.explanation = a.fixed_point.reason;
+    return a;
+  }
+  const FixedPointResult& fp = a.fixed_point;
+  const int z = map.structural_zero_count(fp.at);
+  const std::string zx = map.structural_zero_explanation(fp.at);
+  a.exact = floquet_multipliers(fp.at.jacobian, z, zx);
+  if (opt.finite_differences) {
+    const IntegratorOptions keep = map.integrator();
+    IntegratorOptions tight = keep;
+    tight.rtol = std::min(keep.rtol, opt.fd_rtol);
+    tight.atol = std::min(keep.atol, opt.fd_rtol);
+    map.set_integrator(tight);
+    bool ok = false;
+    const Eigen::MatrixXd Jfd = finite_difference_jacobian(map, fp.x, opt.fd_step, &ok);
+    map.set_integrator(keep);
+    if (ok) {
+      a.finite = floquet_multipliers(Jfd, z, zx);
+      a.has_finite = true;
+      a.exact_vs_finite = multiplier_distance(a.exact.multipliers, a.finite.multipliers);
+    }
+  }
+  const bool stable = a.exact.stable;
+  a.verdict = stable ? "stable" : "unstable";
+  std::ostringstream why;
+  why.precision(6);
+  why << "spectral radius " << a.exact.spectral_radius << (stable ? " < 1" : " >= 1") << " over the "
+      << a.exact.multipliers.size() << " non-trivial multipliers";
+  if (!stable) {
+    int outside = 0;
+    for (const Multiplier& m : a.exact.multipliers) outside += m.abs() >= 1.0;
+    why << "; " << outside << " outside the unit circle: the periodic gait exists but small perturbations grow";
+  }
+  a.explanation = why.str();
+
+  // Figures of the gait.
+  json g;
+  const MapEvaluation& ev = fp.at;
+  const int nsteps = static_cast<int>(ev.steps.size());
+  g["map_time"] = ev.time;
+  g["step_time_mean"] = ev.time / nsteps;
+  g["stride_time"] = 2.0 * ev.time / nsteps;
+  g["step_length_mean"] = ev.length / nsteps;
+  g["walking_speed"] = ev.length / ev.time;
+  json steps = json::array();
+  int crossings = 0, events = 0;
+  for (const StepSummary& s : ev.steps) {
+    steps.push_back({{"side", side_name(s.side)},
+                     {"duration", s.duration},
+                     {"step_length", s.step_length},
+                     {"legs_pass_time", s.legs_pass_time},
+                     {"hip_lock_time", s.lock_time},
+                     {"ef_denominator_crossings", s.ef_denominator_crossings},
+                     {"state_before_impact", vec(s.x_minus)},
+                     {"state_after_impact", vec(s.x_plus)},
+                     {"impulse", vec(s.impulse)},
+                     {"kinetic_energy_loss", s.kinetic_energy_loss}});
+    crossings += s.ef_denominator_crossings;
+    events += s.events;
+  }
+  g["steps"] = steps;
+  g["events_per_map"] = events;
+  g["ef_denominator_crossings"] = crossings;
+  g["rhs_evaluations_per_map"] = ev.stats.rhs_evals;
+  g["control"] = control_figures(map, fp.x, opt.sample_dt, ev.time);
+  a.gait = g;
+  return a;
+}
+
+json report_json(const ReturnMap& map, const StabilityAnalysis& a) {
+  json j;
+  j["model"] = map.model_type();
+  j["map"] = map.kind();
+  j["period"] = map.period();
+  j["steps_per_map"] = map.steps_per_evaluation();
+  j["coordinates"] = map.coordinate_names();
+  j["section"] = "just after heel strike; state (q+, qd+) in the new support leg's joint coordinates";
+  j["converged"] = a.converged;
+  j["verdict"] = a.verdict;
+  j["explanation"] = a.explanation;
+  j["solver"] = {{"method", a.fixed_point.method},
+                 {"residual", a.fixed_point.residual},
+                 {"iterations", a.fixed_point.iterations},
+                 {"map_evaluations", a.fixed_point.map_evaluations},
+                 {"reason", a.fixed_point.reason},
+                 {"attempts", a.attempts},
+                 {"integrator_rtol", map.integrator().rtol},
+                 {"integrator_atol", map.integrator().atol},
+                 {"integrator_method", map.integrator().method == IntegratorMethod::kBDF ? "bdf" : "adams"}};
+  if (!a.converged) {
+    j["stable"] = false;
+    j["fixed_point"] = nullptr;
+    j["multipliers"] = json::array();
+    j["trivial_multipliers"] = json::array();
+    j["spectral_radius"] = nullptr;
+    return j;
+  }
+  j["fixed_point"] = vec(a.fixed_point.x);
+  j["state_after_impact"] = vec(a.fixed_point.x);
+  j["state_before_impact"] = vec(a.fixed_point.at.steps.back().x_minus);
+  j["stable"] = a.exact.stable;
+  j["spectral_radius"] = a.exact.spectral_radius;
+  json m = json::array(), t = json::array();
+  for (const Multiplier& x : a.exact.multipliers) m.push_back(multiplier_json(x));
+  for (const Multiplier& x : a.exact.trivial) t.push_back(multiplier_json(x));
+  j["multipliers"] = m;
+  j["trivial_multipliers"] = t;
+  j["trivial_explanation"] = a.exact.trivial_explanation;
+  j["trivial_split_ok"] = a.exact.trivial_split_ok;
+  if (!a.exact.multipliers.empty())
+    j["dominant_eigenvector"] = vector_named(a.exact.multipliers.front().vector, map.coordinate_names());
+  if (a.has_finite) {
+    json f = json::array();
+    for (const Multiplier& x : a.finite.multipliers) f.push_back(multiplier_json(x));
+    j["multipliers_finite_differences"] = f;
+    j["exact_vs_finite_difference"] = a.exact_vs_finite;
+  }
+  j["gait"] = a.gait;
+  j["period_time"] = a.gait["map_time"];
+  return j;
+}
+
+std::string report_markdown(const ReturnMap& map, const StabilityAnalysis& a) {
+  const json j = report_json(map, a);
+  std::ostringstream o;
+  o.precision(8);
+  o << "# Stability report: " << map.model_type() << "\n\n";
+  o << "Config: `" << map.config().origin() << "`; map: " << map.kind() << " (period " << map.period() << ", "
+    << map.steps_per_evaluation() << " step(s) per map); section: " << j["section"].get<std::string>() << ".\n\n";
+  o << "**Verdict: " << a.verdict << "** — " << a.explanation << "\n\n";
+  o << "Solver: " << a.fixed_point.method << " shooting, residual " << a.fixed_point.residual << ", "
+    << a.fixed_point.iterations << " iterations (" << a.fixed_point.reason << ").\n\n";
+  if (!a.converged) return o.str();
+  const auto names = map.coordinate_names();
+  o << "## Fixed point\n\n| coordinate | after impact | before impact |\n|---|---|---|\n";
+  const Eigen::VectorXd& xm = a.fixed_point.at.steps.back().x_minus;
+  for (size_t i = 0; i < names.size(); ++i) o << "| " << names[i] << " | " << a.fixed_point.x[i] << " | " << xm[i] << " |\n";
+  const json& g = a.gait;
+  o << "\nStep time " << g["step_time_mean"].get<double>() << ", stride time " << g["stride_time"].get<double>()
+    << ", step length " << g["step_length_mean"].get<double>() << ", speed " << g["walking_speed"].get<double>()
+    << ".\n\n## Floquet multipliers (exact: sensitivities + saltation)\n\n| re | im | abs | angle |\n|---|---|---|---|\n";
+  for (const Multiplier& m : a.exact.multipliers)
+    o << "| " << m.value.real() << " | " << m.value.imag() << " | " << m.abs() << " | " << m.angle() << " |\n";
+  o << "\nSpectral radius " << a.exact.spectral_radius << ". Trivial (structural) multipliers, reported apart: ";
+  for (const Multiplier& m : a.exact.trivial) o << m.abs() << " ";
+  o << "(" << a.exact.trivial_explanation << ").\n\n";
+  if (a.has_finite) o << "Finite-difference multipliers agree with the exact ones to " << a.exact_vs_finite << ".\n\n";
+  if (j.contains("dominant_eigenvector")) {
+    o << "Dominant eigenvector: ";
+    for (const auto& e : j["dominant_eigenvector"])
+      o << e["coordinate"].get<std::string>() << " " << e["re"].get<double>() << (e["im"].get<double>() >= 0 ? "+" : "")
+        << e["im"].get<double>() << "i; ";
+    o << "\n\n";
+  }
+  if (g.contains("control") && !g["control"].empty()) {
+    o << "## Control terms\n\n| term | mean power [W] | mean |power| [W] | peak torque [N m] |\n|---|---|---|---|\n";
+    for (const auto& [k, v] : g["control"].items())
+      o << "| " << k << " | " << v["mean_power"].get<double>() << " | " << v["mean_absolute_power"].get<double>() << " | "
+        << v["peak_torque"].get<double>() << " |\n";
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string report_text(const ReturnMap& map, const StabilityAnalysis& a) {
+  std::ostringstream o;
+  char buf[256];
+  o << "stridemap analyze: " << map.model_type() << ", " << map.kind() << " map (" << map.steps_per_evaluation()
+    << " step(s)), config " << map.config().origin() << "\n";
+  o << "verdict: " << a.verdict << " -- " << a.explanation << "\n";
+  o << "solver: " << a.fixed_point.method << " shooting, residual " << a.fixed_point.residual << ", "
+    << a.fixed_point.iterations << " iterations; " << a.fixed_point.reason << "\n";
+  if (!a.converged) return o.str();
+  const auto names = map.coordinate_names();
+  const Eigen::VectorXd& xm = a.fixed_point.at.steps.back().x_minus;
+  o << "fixed point (after impact | before impact):\n";
+  for (size_t i = 0; i < names.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "  %-10s %+.10f | %+.10f\n", names[i].c_str(), a.fixed_point.x[i], xm[i]);
+    o << buf;
+  }
+  const json& g = a.gait;
+  std::snprintf(buf, sizeof buf, "step time %.6f, stride time %.6f, step length %.6f, speed %.6f\n",
+                g["step_time_mean"].get<double>(), g["stride_time"].get<double>(), g["step_length_mean"].get<double>(),
+                g["walking_speed"].get<double>());
+  o << buf << "multipliers (exact)              |lambda|     angle\n";
+  for (const Multiplier& m : a.exact.multipliers) {
+    std::snprintf(buf, sizeof buf, "  %+.10f %+.10fi   %.10f  %+.6f\n", m.value.real(), m.value.imag(), m.abs(),
+                  m.angle());
+    o << buf;
+  }
+  o << "trivial multipliers (" << a.exact.trivial_explanation << "):";
+  for (const Multiplier& m : a.exact.trivial) {
+    std::snprintf(buf, sizeof buf, " %.1e", m.abs());
+    o << buf;
+  }
+  o << "\n";
+  if (a.has_finite) {
+    std::snprintf(buf, sizeof buf, "finite differences agree to %.2e\n", a.exact_vs_finite);
+    o << buf;
+  }
+  if (g.contains("control") && !g["control"].empty()) {
+    o << "control term   mean power [W]   peak torque [N m]\n";
+    for (const auto& [k, v] : g["control"].items()) {
+      std::snprintf(buf, sizeof buf, "  %-10s %14.6f %18.6f\n", k.c_str(), v["mean_power"].get<double>(),
+                    v["peak_torque"].get<double>());
+      o << buf;
+    }
+  }
+  return o.str();
+}
+
+}  // namespace stridemap
