@@ -65,6 +65,13 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/stridemapConfigVers
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stridemapConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/stridemapConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stridemap)
 
+if(STRIDEMAP_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_stride_map bench/bench_stride_map.cpp)
+  target_link_libraries(bench_stride_map PRIVATE stridemap benchmark::benchmark)
+  target_compile_definitions(bench_stride_map PRIVATE STRIDEMAP_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endif()
+
 if(STRIDEMAP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

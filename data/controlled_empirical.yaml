@@ -3,7 +3,7 @@
 #
 # What we found (tests/test_data_configs.cpp checks each point):
 # - As printed, the empirical law has a stable limit cycle in this model: spectral radius 0.48, step
-#   time 0.691 s, stance pitch -0.253 rad after impact, roll -0.092 rad at heel strike. This config
+#   time 0.692 s, stance pitch -0.253 rad after impact, roll -0.092 rad at heel strike. This config
 #   starts on it (initial state = the fixed point found by `stridemap analyze`).
 # - Its basin does not contain the paper's initial state (Eqs. 22-23) nor the spline gait: started
 #   there, the roll rate escapes in finite time within the first step (the law is quadratic in the
@@ -21,16 +21,16 @@ control:
   terms: [lc, empirical_roll]
   energy_feedback:
     zeta: 10.0
-    mu: -5.32716920628
+    mu: -5.32393322129
     virtual_slope: 0.02
-    E0: 150.353384406
+    E0: 150.348628452
   empirical_roll:
     k: 3000.0
     sign: 1.0
     coefficients: [-0.0024, -0.5337, 46.79, 151.42, 657.95, -2087.1, -11926.0]
 initial:
-  q: [-0.0922954658242, -0.252751117749, 0.342272364769]
-  qd: [-0.31426945366, 0.621022317479, -0.211506771838]
+  q: [-0.0923361852637, -0.252766492587, 0.342192885349]
+  qd: [-0.314049949342, 0.62047341338, -0.211239483369]
   side: right
 section:
   map: stride

@@ -20,9 +20,9 @@ control:
   terms: [lc, spline_roll]
   energy_feedback:
     zeta: 10.0
-    mu: -5.32716920628
+    mu: -5.32393322129
     virtual_slope: 0.02
-    E0: 150.353384406
+    E0: 150.348628452
   spline_roll:          # Eq. (26) boundary conditions as printed in the text (right support)
     q1_start: 0.0
     qd1_start: -0.51
@@ -32,8 +32,8 @@ control:
     kp_rate: 1000.0
     kd_rate: 1000.0
 initial:
-  q: [0.00110922048005, -0.189999999999, 0.381753986211]
-  qd: [-0.53803349078, 0.820639900775, -0.376416150691]
+  q: [0.000847345507815, -0.19, 0.381341321026]
+  qd: [-0.540275625836, 0.819416646669, -0.375864431652]
   side: right
 section:
   map: stride

@@ -1,13 +1,18 @@
 find_package(GTest REQUIRED)
 add_executable(stridemap_tests
-  test_main.cpp
   test_biped3d.cpp
   test_compass_simplest.cpp
   test_impact.cpp
   test_simulation.cpp
   test_config.cpp
+  test_return_map.cpp
+  test_data_configs.cpp
 )
 target_link_libraries(stridemap_tests PRIVATE stridemap GTest::gtest_main)
-target_compile_definitions(stridemap_tests PRIVATE STRIDEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(stridemap_tests PRIVATE STRIDEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  STRIDEMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 include(GoogleTest)
 gtest_discover_tests(stridemap_tests DISCOVERY_TIMEOUT 60)
+
+# The command line as a user meets it (help, JSON keys, bad input, labelled failures).
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)

@@ -55,8 +55,6 @@ std::vector<PreImpact> guard_states(const Biped3d& model, unsigned seed, int n) 
 
 Biped3d table1(double slope = 0.0) { return Biped3d(Biped3dParams{}, slope); }
 
-double rel(double a, double b) { return std::abs(a - b) / std::max(1.0, std::max(std::abs(a), std::abs(b))); }
-
 }  // namespace
 
 // ------------------------------------------------------------------------------- biped3d

@@ -139,9 +139,21 @@ class Biped3dSystem {
     }
     return T(1.0);
   }
-  // biped3d: heel strike is a touchdown, the toe height crossing zero downward. A toe below the
-  // ground when the legs pass (roll toward the swing side) re-emerges first; that upward crossing
-  // is the end of scuffing, not a heel strike.
+  // heel strike is a touchdown: the toe height crossing zero downward (hybrid/events.hpp)
+  // All event functions at once, sharing the trigonometry (the root function is called at every
+  // integrator step; it must stay cheap). Same values as guard<double>(i, ...).
+  void guards(const State& x, const Mode& mode, double* g) const {
+    const Biped3dParams& p = model_.params();
+    const double S1 = std::sin(x[0]), C1 = std::cos(x[0]), C2 = std::cos(x[1]);
+    const double S23 = std::sin(x[1] + x[2]), C23 = std::cos(x[1] + x[2]), S2 = std::sin(x[1]);
+    const double zr = p.l1 * C2 - p.l3 * C23, yr = mode.side * p.l2;
+    g[kHeelStrike] = mode.armed ? -S1 * yr + C1 * zr : 1.0;
+    g[kLegsPass] = mode.armed ? 1.0 : p.l1 * S2 - p.l3 * S23;
+    g[kHipLock] = (control_.hip_lock && mode.armed && !mode.locked) ? x[5] : 1.0;
+    g[kHipLow] = C1 * p.l1 * C2 - falls_.min_hip_height;
+    g[kRollLimit] = falls_.max_roll * falls_.max_roll - x[0] * x[0];
+    g[kCounter] = control_.energy_feedback ? control_.ef.mu * x[4] + x[5] : 1.0;
+  }
   static void root_directions(int* dir) {
     dir[kHeelStrike] = -1;
     dir[kLegsPass] = 1;

@@ -4,12 +4,12 @@
 //   legs pass   the swing toe moves ahead of the stance foot (toe_forward crosses 0 upward). It arms
 //               heel strike: before it, toe-ground contact is foot scuffing and is ignored (rigid
 //               legs without knees pass through the ground near mid-stance; Garcia et al. 1998).
-//   heel strike the first zero of the heel-strike function after arming. biped3d: the toe height
-//               crossing zero downward (a touchdown; a toe that was below the ground at arming, because
-//               the body rolled toward the swing side, first re-emerges, and that is not a heel strike).
-//               Planar models: either direction, the rigid-leg convention of Goswami and Garcia in
-//               which the swing toe, below the ground between mid-stance and heel strike, reaches it
-//               exactly at the inter-leg-angle condition.
+//   heel strike the first touchdown after arming: the toe height (simplest walker: 2 theta - phi,
+//               which has its sign once the legs have passed) crossing zero downward. A toe that is
+//               below the ground when the legs pass (the stance leg already past vertical, or biped3d
+//               rolled toward the swing side) first re-emerges; that upward zero ends the scuffing and
+//               is not a heel strike. This is Garcia et al.'s rule of ignoring the collision condition
+//               at mid-stance, written as a direction instead of an angle threshold.
 //   hip lock    (biped3d with tau_lock) the first upward zero of qd3 after arming: the end of the
 //               forward swing; from then on qd3 = 0 is a constraint until heel strike (Eqs. 19-21).
 //   falls       hip below a height, |q1| beyond a limit, no heel strike within a time limit.

@@ -54,10 +54,9 @@ class CompassGaitSystem {
       default: return T(1.0);
     }
   }
-  // planar rigid legs: heel strike at the inter-leg-angle condition, from either side (hybrid/events.hpp)
-  static void root_directions(int* dir) {
-    Biped3dSystem::root_directions(dir);
-    dir[kHeelStrike] = 0;
+  static void root_directions(int* dir) { Biped3dSystem::root_directions(dir); }  // touchdown: downward
+  void guards(const State& x, const Mode& mode, double* g) const {
+    for (int i = 0; i < kRoots; ++i) g[i] = guard<double>(i, x, mode);
   }
   template <class T>
   StateT<T> reset(const StateT<T>& xm, const Mode&) const {
@@ -105,17 +104,18 @@ class SimplestWalkerSystem {
   T guard(int root, const StateT<T>& x, const Mode& mode) const {
     using std::cos;
     switch (root) {
-      case Biped3dSystem::kHeelStrike: return mode.armed ? x[1] - 2.0 * x[0] : T(1.0);
+      // 2 theta - phi has the sign of the toe height once the legs have passed (phi < 0):
+      // h = 2 sin((2 theta - phi) / 2) |sin(phi / 2)|; touchdown is its downward zero.
+      case Biped3dSystem::kHeelStrike: return mode.armed ? 2.0 * x[0] - x[1] : T(1.0);
       // legs pass when the swing toe moves ahead: phi crosses zero downward
       case Biped3dSystem::kLegsPass: return mode.armed ? T(1.0) : -x[1];
       case Biped3dSystem::kHipLow: return cos(x[0]) - falls_.min_hip_height;
       default: return T(1.0);
     }
   }
-  // planar rigid legs: heel strike at the inter-leg-angle condition, from either side (hybrid/events.hpp)
-  static void root_directions(int* dir) {
-    Biped3dSystem::root_directions(dir);
-    dir[kHeelStrike] = 0;
+  static void root_directions(int* dir) { Biped3dSystem::root_directions(dir); }  // touchdown: downward
+  void guards(const State& x, const Mode& mode, double* g) const {
+    for (int i = 0; i < kRoots; ++i) g[i] = guard<double>(i, x, mode);
   }
   template <class T>
   StateT<T> reset(const StateT<T>& xm, const Mode&) const {

@@ -269,8 +269,7 @@ class HybridSimulator {
   static int root_cb(double, N_Vector y, double* g, void* ud) {
     const auto* self = static_cast<const HybridSimulator*>(ud);
     const Eigen::Map<const State> xm(N_VGetArrayPointer(y));
-    const State x = xm;
-    for (int i = 0; i < System::kRoots; ++i) g[i] = self->sys_.template guard<double>(i, x, self->mode_);
+    self->sys_.guards(State(xm), self->mode_, g);
     return 0;
   }
   static int sens_cb(int ns, double t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot, void* ud, N_Vector,

@@ -147,7 +147,8 @@ class Biped3d {
   // Coriolis/centrifugal matrix from the Christoffel symbols of the first kind:
   // C_ij = sum_k Gamma_ijk qd_k, Gamma_ijk = (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) / 2.
   // This choice makes Mdot - 2C skew-symmetric (tests) and, for this model, makes the paper's
-  // decoupling (Eqs. 5-7) exact: the pitch rows' q1-dependent terms all sit in column 1.
+  // decoupling (Eqs. 5-7) exact: every qd1-dependent term of the pitch rows sits in column 1
+  // (Gamma_ik1 = 0 for pitch i, k because M_1j = -d(sum m y z)/dq_j is a gradient).
   template <class T>
   Mat3T<T> coriolis(const Vec3T<T>& q, const Vec3T<T>& qd, int sigma) const {
     std::array<Mat3T<T>, 3> dM;
@@ -155,8 +156,8 @@ class Biped3d {
     Mat3T<T> C = Mat3T<T>::Zero();
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        for (int k = 1; k < 3; ++k)  // dM/dq1 = 0
-          C(i, j) += 0.5 * (dM[k](i, j) * qd[k] + dM[j](i, k) * qd[k] - dM[i](j, k) * qd[k]);
+        for (int k = 0; k < 3; ++k)  // dM/dq1 = 0, but dM_i1/dq_j is not: k = 0 contributes
+          C(i, j) += 0.5 * (dM[k](i, j) + dM[j](i, k) - dM[i](j, k)) * qd[k];
     return C;
   }
 

@@ -6,7 +6,8 @@
 // moves in the direction of decreasing theta (as in the paper). Equations (Garcia eq. 3):
 //   theta'' = sin(theta - gamma)
 //   phi''   = sin(theta - gamma) + (theta'^2 - cos(theta - gamma)) sin(phi)
-// Heel strike (Garcia eq. 4): phi - 2 theta = 0 once the legs have passed (phi < 0); the impact
+// Heel strike (Garcia eq. 4): phi - 2 theta = 0 once the legs have passed (phi < 0), reached as a
+// touchdown (phi - 2 theta increasing: the toe moving down; hybrid/events.hpp); the impact
 // (Garcia eq. 5): theta+ = -theta-, phi+ = -2 theta-, theta'+ = cos(2 theta-) theta'-,
 // phi'+ = cos(2 theta-) (1 - cos(2 theta-)) theta'-.
 // Passive swing conserves E = theta'^2 / 2 + cos(theta - gamma) (the swing leg is massless).

@@ -1,0 +1,86 @@
+// Speed of the hot path: one stride-map evaluation of the paper's controlled 3D gait (rtol 1e-10),
+// the same with sensitivities (exact Jacobian), one right-hand-side evaluation, and a full analyze.
+// Counters: rhs = right-hand-side evaluations per call, so time per call / rhs against the time of a
+// single RHS shows the overhead over the unavoidable work. Run: build/bench_stride_map.
+#include <benchmark/benchmark.h>
+
+#include "stridemap/config/scenario.hpp"
+#include "stridemap/fixedpoint/fixed_point.hpp"
+#include "stridemap/hybrid/simulator.hpp"
+#include "stridemap/report/stability_report.hpp"
+#include "stridemap/returnmap/return_map.hpp"
+
+using namespace stridemap;
+
+namespace {
+Config spline_config(const char* method) {
+  Config c = Config::from_file(std::string(STRIDEMAP_DATA_DIR) + "/controlled_spline.yaml");
+  c.set_value("integrator.method", std::string(method));
+  return c;
+}
+
+void BM_StrideMap(benchmark::State& st, const char* method, bool jacobian) {
+  auto map = make_return_map(spline_config(method));
+  const FixedPointResult fp = find_fixed_point(*map, map->initial_state());
+  const Eigen::VectorXd x = fp.x;
+  long rhs = 0, sens = 0, steps = 0, roots = 0, calls = 0;
+  for (auto _ : st) {
+    const MapEvaluation ev = map->evaluate(x, jacobian);
+    benchmark::DoNotOptimize(ev.x_next.data());
+    rhs += ev.stats.rhs_evals;
+    sens += ev.stats.sens_rhs_evals;
+    steps += ev.stats.steps;
+    roots += ev.stats.root_evals;
+    ++calls;
+  }
+  st.counters["rhs"] = double(rhs) / double(calls);
+  st.counters["sens_rhs"] = double(sens) / double(calls);
+  st.counters["steps"] = double(steps) / double(calls);
+  st.counters["root_fn"] = double(roots) / double(calls);
+}
+
+void BM_RightHandSide(benchmark::State& st) {
+  const Scenario sc = build_scenario(spline_config("adams"));
+  const auto& sys = std::get<Biped3dSystem>(sc.system);
+  Biped3dSystem::State x = sc.x0, xd;
+  Mode m;
+  double t = 0.1;
+  for (auto _ : st) {
+    sys.rhs<double>(t, x, m, xd);
+    benchmark::DoNotOptimize(xd.data());
+    x[0] += 1e-12;  // defeat hoisting
+  }
+}
+
+void BM_RightHandSideJacobian(benchmark::State& st) {
+  const Scenario sc = build_scenario(spline_config("adams"));
+  HybridSimulator<Biped3dSystem> sim(std::get<Biped3dSystem>(sc.system), sc.integrator);
+  Biped3dSystem::State x = sc.x0;
+  for (auto _ : st) {
+    auto J = sim.field_jacobian(0.1, x, Mode{});
+    benchmark::DoNotOptimize(J.data());
+    x[0] += 1e-12;
+  }
+}
+
+void BM_Analyze(benchmark::State& st, bool with_fd) {
+  const Config c = spline_config("adams");
+  for (auto _ : st) {
+    auto map = make_return_map(c);
+    AnalyzeOptions o;
+    o.finite_differences = with_fd;
+    const StabilityAnalysis a = analyze_stability(*map, o);
+    benchmark::DoNotOptimize(a.exact.spectral_radius);
+  }
+}
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_StrideMap, adams, "adams", false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StrideMap, bdf, "bdf", false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StrideMap, adams_sensitivities, "adams", true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StrideMap, bdf_sensitivities, "bdf", true)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RightHandSide)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_RightHandSideJacobian)->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(BM_Analyze, without_fd, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Analyze, with_fd_check, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();

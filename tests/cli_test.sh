@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Command-line behaviour as a user meets it: help, JSON keys, bad input (exit 2, the key named, no
+# output written), labelled numerical failures. Usage: cli_test.sh STRIDEMAP_BINARY DATA_DIR
+set -u
+bin="$1"; data="$2"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fails=0; passes=0
+ok() { passes=$((passes+1)); }
+bad() { echo "FAIL: $*"; fails=$((fails+1)); }
+expect_code() {  # expected_code description command...
+  local want="$1" what="$2"; shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
+  if [ "$got" = "$want" ]; then ok; else bad "$what: exit $got, wanted $want; stderr: $(head -c 300 "$tmp/err")"; fi
+}
+expect_err() {  # substring description
+  if grep -q -- "$1" "$tmp/err"; then ok; else bad "$2: stderr lacks '$1': $(head -c 300 "$tmp/err")"; fi
+}
+json_keys() {  # file keys...
+  local f="$1"; shift
+  /usr/bin/python3 - "$f" "$@" <<'PY' || return 1
+import json, sys
+d = json.load(open(sys.argv[1]))
+missing = [k for k in sys.argv[2:] if k not in d]
+if missing:
+    print("missing keys:", missing); sys.exit(1)
+PY
+}
+
+for sub in "" simulate model impact analyze design keys; do
+  expect_code 0 "help $sub" "$bin" $sub --help
+done
+
+# main job's JSON
+expect_code 0 "analyze --json" "$bin" analyze "$data/controlled_spline.yaml" --json
+cp "$tmp/out" "$tmp/analyze.json"
+json_keys "$tmp/analyze.json" converged map fixed_point period multipliers trivial_multipliers spectral_radius stable \
+  && ok || bad "analyze JSON keys"
+/usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/analyze.json')); sys.exit(0 if d['stable'] and d['converged'] and d['map']=='stride' else 1)" \
+  && ok || bad "controlled gait not reported stable"
+
+expect_code 0 "model --json" "$bin" model "$data/controlled_spline.yaml" --q 0,-0.19,0.38 --qd=-0.51,0.86,-0.4 --json
+cp "$tmp/out" "$tmp/model.json"
+json_keys "$tmp/model.json" M C g kinetic_energy potential_energy toe_height com && ok || bad "model JSON keys"
+expect_code 0 "impact --json" "$bin" impact "$data/controlled_spline.yaml" --q 0,0.19,-0.38 --qd=-0.6,1.0,0.0 --side left --json
+cp "$tmp/out" "$tmp/impact.json"
+json_keys "$tmp/impact.json" q qd impulse && ok || bad "impact JSON keys"
+expect_code 0 "impact --inverse" "$bin" impact "$data/controlled_spline.yaml" --q 0,-0.19,0.38 --qd=-0.51,0.86,-0.4 --inverse --json
+
+# simulate writes its three files
+expect_code 0 "simulate --out" "$bin" simulate "$data/compass_gait.yaml" --steps 3 --out "$tmp/sim"
+for f in trajectory.csv steps.csv summary.json; do [ -s "$tmp/sim/$f" ] && ok || bad "simulate did not write $f"; done
+# a fall is an outcome, exit 0, labelled
+expect_code 0 "passive falls" "$bin" simulate "$data/passive_3d.yaml" --json
+grep -q '"outcome": "roll_limit"\|"outcome": "hip_too_low"\|"outcome": "no_heel_strike"' "$tmp/out" && ok || bad "passive 3D fall not labelled"
+
+# bad input: exit 2, key named, nothing written
+cat > "$tmp/typo.yaml" <<'Y'
+model: {type: compass_gait}
+ground: {slop: 0.05}
+Y
+expect_code 2 "unknown key" "$bin" simulate "$tmp/typo.yaml" --out "$tmp/no1"; expect_err "ground.slope" "unknown key suggestion"
+[ ! -e "$tmp/no1" ] && ok || bad "output written despite bad config"
+expect_code 2 "unknown --set key" "$bin" analyze "$data/compass_gait.yaml" --set ground.slpoe=0.1; expect_err "ground.slope" "--set suggestion"
+expect_code 2 "NaN value" "$bin" simulate "$data/compass_gait.yaml" --set ground.slope=.nan --out "$tmp/no2"; expect_err "ground.slope" "NaN names key"
+[ ! -e "$tmp/no2" ] && ok || bad "output written despite NaN"
+expect_code 2 "out of bounds" "$bin" simulate "$data/compass_gait.yaml" --set model.leg_mass=-5; expect_err "model.leg_mass" "bounds names key"
+expect_code 2 "wrong vector length" "$bin" simulate "$data/controlled_spline.yaml" --set "initial.q=[0.1,0.2]"; expect_err "initial.q" "length names key"
+printf 'model: {type: biped3d\n  ground: [1,\n' > "$tmp/broken.yaml"
+expect_code 2 "malformed YAML" "$bin" simulate "$tmp/broken.yaml"; expect_err "line" "malformed names the line"
+expect_code 2 "missing file" "$bin" analyze "$tmp/nope.yaml"; expect_err "nope.yaml" "missing file named"
+expect_code 2 "bad --q" "$bin" model "$data/controlled_spline.yaml" --q 0,abc,0 --qd 0,0,0; expect_err "\-\-q" "bad --q named"
+expect_code 2 "bad choice" "$bin" simulate "$data/compass_gait.yaml" --set integrator.method=euler; expect_err "integrator.method" "choice names key"
+expect_code 2 "unknown subcommand option" "$bin" simulate "$data/compass_gait.yaml" --stpes 3
+
+# design recovers the parameters it is told to find (round trip on the shipped config)
+expect_code 0 "design" "$bin" design "$data/controlled_spline.yaml" --free control.energy_feedback.E0 --target step_time=0.725 --set control.energy_feedback.E0=150.2 --json
+/usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/out')); sys.exit(0 if d['converged'] and abs(d['parameters']['control.energy_feedback.E0']-150.348628452)<1e-4 else 1)" \
+  && ok || bad "design did not recover E0"
+
+echo "$passes passed, $fails failed"
+[ "$fails" = 0 ]
