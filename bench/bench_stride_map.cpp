@@ -77,6 +77,7 @@ void BM_Analyze(benchmark::State& st, bool with_fd) {
 
 BENCHMARK_CAPTURE(BM_StrideMap, adams, "adams", false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_StrideMap, bdf, "bdf", false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StrideMap, erk_fehlberg8, "erk", false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_StrideMap, adams_sensitivities, "adams", true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_StrideMap, bdf_sensitivities, "bdf", true)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RightHandSide)->Unit(benchmark::kNanosecond);

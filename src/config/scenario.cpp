@@ -56,7 +56,10 @@ Scenario build_scenario(const Config& c) {
   falls.max_roll = c.number("falls.max_roll");
   falls.max_step_time = c.number("falls.max_step_time");
   const double slope = c.number("ground.slope");
-  s.integrator.method = c.string("integrator.method") == "bdf" ? IntegratorMethod::kBDF : IntegratorMethod::kAdams;
+  const std::string method = c.string("integrator.method");
+  s.integrator.method = method == "bdf"   ? IntegratorMethod::kBDF
+                        : method == "erk" ? IntegratorMethod::kERK
+                                          : IntegratorMethod::kAdams;
   s.integrator.rtol = c.number("integrator.rtol");
   s.integrator.atol = c.number("integrator.atol");
   s.integrator.max_steps = c.integer("integrator.max_steps");

@@ -69,7 +69,23 @@ class SegmentResidual final : public ceres::CostFunction {
   int* evals_;
 };
 
-ceres::Solver::Options solver_options(const FixedPointOptions& opt, bool sparse) {
+// Stops Levenberg-Marquardt once the residual is at the map's noise floor: below 1e-12, or below the
+// acceptance tolerance when a step fails to reduce it (further iterations would only shrink the trust
+// region, each costing a map evaluation).
+class StopAtNoiseFloor final : public ceres::IterationCallback {
+ public:
+  explicit StopAtNoiseFloor(double tolerance) : tol_(tolerance) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    const double r = std::sqrt(2.0 * s.cost);
+    if (r < 1e-12 || (!s.step_is_successful && r < tol_)) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  double tol_;
+};
+
+ceres::Solver::Options solver_options(const FixedPointOptions& opt, bool sparse, ceres::IterationCallback* stop) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   if (sparse && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
@@ -83,6 +99,7 @@ ceres::Solver::Options solver_options(const FixedPointOptions& opt, bool sparse)
   so.minimizer_progress_to_stdout = opt.verbose;
   so.logging_type = opt.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   so.num_threads = 1;
+  so.callbacks.push_back(stop);
   return so;
 }
 
@@ -112,7 +129,8 @@ FixedPointResult single_shooting(ReturnMap& map, const Eigen::VectorXd& guess, c
   ceres::Problem problem;
   problem.AddResidualBlock(new FixedPointResidual(map, &evals), nullptr, x.data());
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(opt, false), &problem, &summary);
+  StopAtNoiseFloor stop(opt.tolerance);
+  ceres::Solve(solver_options(opt, false, &stop), &problem, &summary);
   finish(map, x, summary, evals, opt, res);
   return res;
 }
@@ -137,7 +155,8 @@ FixedPointResult multiple_shooting(ReturnMap& map, const Eigen::VectorXd& guess,
     }
   }
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(opt, true), &problem, &summary);
+  StopAtNoiseFloor stop(opt.tolerance);
+  ceres::Solve(solver_options(opt, true, &stop), &problem, &summary);
   finish(map, nodes[0], summary, evals, opt, res);
   return res;
 }

@@ -2,6 +2,7 @@
 // walking dynamics are not stiff); BDF uses Newton with a dense difference-quotient Jacobian.
 #include "stridemap/hybrid/cvodes_integrator.hpp"
 
+#include <arkode/arkode_erkstep.h>
 #include <cvodes/cvodes_ls.h>
 
 #include <algorithm>
@@ -135,6 +136,68 @@ IntegratorStats CvodesIntegrator::stats() const {
   CVodeGetNumGEvals(mem_, &s.root_evals);
   if (sens_active_) CVodeGetSensNumRhsEvals(mem_, &s.sens_rhs_evals);
   if (opt_.method == IntegratorMethod::kBDF) CVodeGetNumLinRhsEvals(mem_, &s.jac_evals);
+  return s;
+}
+
+ArkodeErkIntegrator::ArkodeErkIntegrator(int n, int n_roots, CVRhsFn rhs, CVRootFn roots, const int* root_dirs,
+                                         void* user_data, const IntegratorOptions& opt)
+    : n_(n), rhs_(rhs) {
+  if (n_roots > 16) throw std::logic_error("too many root functions");
+  if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
+  y_ = N_VNew_Serial(n, ctx_);
+  if (!y_) throw std::runtime_error("N_VNew_Serial failed");
+  N_VConst(0.0, y_);
+  mem_ = ERKStepCreate(rhs, 0.0, y_, ctx_);
+  if (!mem_) throw std::runtime_error("ERKStepCreate failed");
+  bool ok = check(ERKStepSetUserData(mem_, user_data), "ERKStepSetUserData") &&
+            check(ERKStepSetErrHandlerFn(mem_, keep_error, &sundials_message_), "ERKStepSetErrHandlerFn") &&
+            check(ERKStepSStolerances(mem_, opt.rtol, opt.atol), "ERKStepSStolerances") &&
+            check(ERKStepSetTableNum(mem_, ARKODE_FEHLBERG_13_7_8), "ERKStepSetTableNum") &&
+            check(ERKStepSetMaxNumSteps(mem_, opt.max_steps), "ERKStepSetMaxNumSteps");
+  if (ok && n_roots > 0)
+    ok = check(ERKStepRootInit(mem_, n_roots, roots), "ERKStepRootInit") &&
+         check(ERKStepSetRootDirection(mem_, const_cast<int*>(root_dirs)), "ERKStepSetRootDirection") &&
+         check(ERKStepSetNoInactiveRootWarn(mem_), "ERKStepSetNoInactiveRootWarn");
+  if (!ok) throw std::runtime_error("ARKODE set-up failed: " + error_);
+}
+
+ArkodeErkIntegrator::~ArkodeErkIntegrator() {
+  if (mem_) ERKStepFree(&mem_);
+  if (y_) N_VDestroy(y_);
+  if (ctx_) SUNContext_Free(&ctx_);
+}
+
+bool ArkodeErkIntegrator::check(int flag, const char* what) {
+  if (flag >= 0) return true;
+  error_ = std::string(what) + " failed: flag " + std::to_string(flag);
+  if (!sundials_message_.empty()) error_ += " (" + sundials_message_ + ")";
+  return false;
+}
+
+bool ArkodeErkIntegrator::reinit(double t0, const double* y0, const double*) {
+  std::memcpy(N_VGetArrayPointer(y_), y0, sizeof(double) * n_);
+  return check(ERKStepReInit(mem_, rhs_, t0, y_), "ERKStepReInit");
+}
+
+ModeIntegrator::Status ArkodeErkIntegrator::advance(double tout, double& t, double* y) {
+  const int flag = ERKStepEvolve(mem_, tout, y_, &t, ARK_NORMAL);
+  std::memcpy(y, N_VGetArrayPointer(y_), sizeof(double) * n_);
+  if (flag == ARK_ROOT_RETURN) {
+    if (!check(ERKStepGetRootInfo(mem_, root_info_), "ERKStepGetRootInfo")) return Status::kError;
+    return Status::kRoot;
+  }
+  if (flag < 0) {
+    check(flag, "ERKStepEvolve");
+    return Status::kError;
+  }
+  return Status::kReachedTime;
+}
+
+IntegratorStats ArkodeErkIntegrator::stats() const {
+  IntegratorStats s;
+  ERKStepGetNumSteps(mem_, &s.steps);
+  ERKStepGetNumRhsEvals(mem_, &s.rhs_evals);
+  ERKStepGetNumGEvals(mem_, &s.root_evals);
   return s;
 }
 

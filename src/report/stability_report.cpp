@@ -188,7 +188,9 @@ json report_json(const ReturnMap& map, const StabilityAnalysis& a) {
                  {"attempts", a.attempts},
                  {"integrator_rtol", map.integrator().rtol},
                  {"integrator_atol", map.integrator().atol},
-                 {"integrator_method", map.integrator().method == IntegratorMethod::kBDF ? "bdf" : "adams"}};
+                 {"integrator_method", map.integrator().method == IntegratorMethod::kBDF   ? "bdf"
+                                       : map.integrator().method == IntegratorMethod::kERK ? "erk"
+                                                                                            : "adams"}};
   if (!a.converged) {
     j["stable"] = false;
     j["fixed_point"] = nullptr;
@@ -254,7 +256,7 @@ std::string report_markdown(const ReturnMap& map, const StabilityAnalysis& a) {
         << e["im"].get<double>() << "i; ";
     o << "\n\n";
   }
-  if (g.contains("control") && !g["control"].empty()) {
+  if (g.contains("control") && !g["control"].empty() && g["control"]["tau"]["peak_torque"].get<double>() > 0.0) {
     o << "## Control terms\n\n| term | mean power [W] | mean |power| [W] | peak torque [N m] |\n|---|---|---|---|\n";
     for (const auto& [k, v] : g["control"].items())
       o << "| " << k << " | " << v["mean_power"].get<double>() << " | " << v["mean_absolute_power"].get<double>() << " | "
@@ -300,7 +302,7 @@ std::string report_text(const ReturnMap& map, const StabilityAnalysis& a) {
     std::snprintf(buf, sizeof buf, "finite differences agree to %.2e\n", a.exact_vs_finite);
     o << buf;
   }
-  if (g.contains("control") && !g["control"].empty()) {
+  if (g.contains("control") && !g["control"].empty() && g["control"]["tau"]["peak_torque"].get<double>() > 0.0) {
     o << "control term   mean power [W]   peak torque [N m]\n";
     for (const auto& [k, v] : g["control"].items()) {
       std::snprintf(buf, sizeof buf, "  %-10s %14.6f %18.6f\n", k.c_str(), v["mean_power"].get<double>(),

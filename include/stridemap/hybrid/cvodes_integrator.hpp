@@ -16,7 +16,9 @@
 
 namespace stridemap {
 
-enum class IntegratorMethod { kBDF, kAdams };
+// CVODES Adams (nonstiff, variable order) or BDF (stiff), or ARKODE's explicit Runge-Kutta of order 8
+// (Fehlberg 8(7), 13 stages); sensitivities come from CVODES in every case (ARKODE has no sensitivity module).
+enum class IntegratorMethod { kBDF, kAdams, kERK };
 
 struct IntegratorOptions {
   IntegratorMethod method = IntegratorMethod::kAdams;
@@ -37,9 +39,22 @@ struct IntegratorStats {
   }
 };
 
-class CvodesIntegrator {
+// What the hybrid simulator needs from an integrator: one mode at a time, roots with directions.
+// Implemented by CvodesIntegrator and ArkodeErkIntegrator; one virtual call per mode, not per RHS.
+class ModeIntegrator {
  public:
   enum class Status { kReachedTime, kRoot, kError };
+  virtual ~ModeIntegrator() = default;
+  virtual bool reinit(double t0, const double* y0, const double* S0 = nullptr) = 0;
+  virtual Status advance(double tout, double& t, double* y) = 0;
+  virtual const int* roots_found() const = 0;
+  virtual IntegratorStats stats() const = 0;
+  virtual const std::string& last_error() const = 0;
+  virtual bool supports_sensitivities() const { return false; }
+};
+
+class CvodesIntegrator final : public ModeIntegrator {
+ public:
 
   CvodesIntegrator(int n, int n_roots, CVRhsFn rhs, CVRootFn roots, const int* root_dirs, void* user_data,
                    const IntegratorOptions& opt);
@@ -54,16 +69,17 @@ class CvodesIntegrator {
   void set_sensitivities_active(bool on) { sens_active_ = on && sens_; }
 
   // Starts a mode at (t0, y0); with sensitivities, S0 is n x n column-major (nullptr: identity).
-  bool reinit(double t0, const double* y0, const double* S0 = nullptr);
+  bool reinit(double t0, const double* y0, const double* S0 = nullptr) override;
   // Integrates towards tout. On kRoot, `roots_found` tells which functions crossed.
-  Status advance(double tout, double& t, double* y);
-  const int* roots_found() const { return root_info_; }
+  Status advance(double tout, double& t, double* y) override;
+  const int* roots_found() const override { return root_info_; }
+  bool supports_sensitivities() const override { return true; }
   // Sensitivities at the last returned time (n x n, column-major).
   bool sensitivities(double t, double* S);
   // Solution at a time within the last step (for dense output).
   bool interpolate(double t, double* y);
-  IntegratorStats stats() const;  // cumulative since the last reinit
-  const std::string& last_error() const { return error_; }
+  IntegratorStats stats() const override;  // cumulative since the last reinit
+  const std::string& last_error() const override { return error_; }
   int size() const { return n_; }
 
  private:
@@ -83,6 +99,31 @@ class CvodesIntegrator {
   IntegratorOptions opt_;
   std::string error_;
   std::string sundials_message_;
+};
+
+// ARKODE explicit Runge-Kutta (ERKStep), Fehlberg 8(7); no sensitivities.
+class ArkodeErkIntegrator final : public ModeIntegrator {
+ public:
+  ArkodeErkIntegrator(int n, int n_roots, CVRhsFn rhs, CVRootFn roots, const int* root_dirs, void* user_data,
+                      const IntegratorOptions& opt);
+  ~ArkodeErkIntegrator() override;
+  ArkodeErkIntegrator(const ArkodeErkIntegrator&) = delete;
+  ArkodeErkIntegrator& operator=(const ArkodeErkIntegrator&) = delete;
+  bool reinit(double t0, const double* y0, const double* S0 = nullptr) override;
+  Status advance(double tout, double& t, double* y) override;
+  const int* roots_found() const override { return root_info_; }
+  IntegratorStats stats() const override;
+  const std::string& last_error() const override { return error_; }
+
+ private:
+  bool check(int flag, const char* what);
+  int n_;
+  CVRhsFn rhs_;
+  SUNContext ctx_ = nullptr;
+  void* mem_ = nullptr;
+  N_Vector y_ = nullptr;
+  int root_info_[16] = {0};
+  std::string error_, sundials_message_;
 };
 
 }  // namespace stridemap

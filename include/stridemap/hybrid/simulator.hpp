@@ -67,7 +67,11 @@ class HybridSimulator {
 
   HybridSimulator(const System& system, const IntegratorOptions& opt) : sys_(system), opt_(opt) {
     System::root_directions(dirs_);
-    integ_ = std::make_unique<CvodesIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, opt);
+    if (opt.method == IntegratorMethod::kERK) {
+      integ_ = std::make_unique<ArkodeErkIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, opt);
+    } else {
+      cvodes_ = std::make_unique<CvodesIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, opt);
+    }
   }
   const System& system() const { return sys_; }
   System& system() { return sys_; }
@@ -79,9 +83,19 @@ class HybridSimulator {
     StepResult<N> res;
     res.x_start = x0;
     res.mode_start = m0;
-    if (with_jacobian) integ_->enable_sensitivities(&sens_cb);
     const bool sens = with_jacobian;
-    integ_->set_sensitivities_active(sens);
+    if (sens || !integ_) {
+      // sensitivities (and the Adams/BDF methods) come from CVODES; with ERK it is created on demand
+      if (!cvodes_) {
+        IntegratorOptions o = opt_;
+        o.method = IntegratorMethod::kAdams;
+        cvodes_ = std::make_unique<CvodesIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, o);
+      }
+      if (sens) cvodes_->enable_sensitivities(&sens_cb);
+      cvodes_->set_sensitivities_active(sens);
+    }
+    ModeIntegrator* integ = (sens || !integ_) ? static_cast<ModeIntegrator*>(cvodes_.get()) : integ_.get();
+    current_ = integ;
     stats_ = &res.stats;
     first_segment_ = true;
     Jacobian Phi = Jacobian::Identity();
@@ -97,8 +111,8 @@ class HybridSimulator {
     while (true) {
       if (restart) {
         flush_stats();
-        if (!integ_->reinit(t, x.data(), sens ? Phi.data() : nullptr))
-          return fail(res, Outcome::kIntegratorError, integ_->last_error(), t, x);
+        if (!integ->reinit(t, x.data(), sens ? Phi.data() : nullptr))
+          return fail(res, Outcome::kIntegratorError, integ->last_error(), t, x);
         restart = false;
       }
       if (rec && next_sample <= t + 1e-15) {
@@ -107,18 +121,18 @@ class HybridSimulator {
       }
       const double tout = rec ? std::min(next_sample, t_max) : t_max;
       double tr;
-      const auto status = integ_->advance(tout, tr, x.data());
-      if (status == CvodesIntegrator::Status::kError)
-        return fail(res, Outcome::kIntegratorError, integ_->last_error(), tr, x);
+      const auto status = integ->advance(tout, tr, x.data());
+      if (status == ModeIntegrator::Status::kError)
+        return fail(res, Outcome::kIntegratorError, integ->last_error(), tr, x);
       if (!x.allFinite()) return fail(res, Outcome::kNonFinite, "state is not finite", tr, x);
       t = tr;
-      if (status == CvodesIntegrator::Status::kReachedTime) {
+      if (status == ModeIntegrator::Status::kReachedTime) {
         if (t >= t_max * (1.0 - 1e-14))
           return fail(res, Outcome::kNoHeelStrike, "no heel strike within falls.max_step_time", t, x);
         continue;  // a sampling time
       }
       // A root: take the most significant event (falls first, then heel strike, lock, arming).
-      const int* found = integ_->roots_found();
+      const int* found = integ->roots_found();
       if (rec) record(*rec, t, x);
       if (found[System::kHipLow]) return fail(res, Outcome::kHipTooLow, "hip below falls.min_hip_height", t, x);
       if (found[System::kRollLimit]) return fail(res, Outcome::kRollLimit, "|q1| beyond falls.max_roll", t, x);
@@ -136,7 +150,7 @@ class HybridSimulator {
       ++res.events;
       if (sens) {
         double S[N * N];
-        if (!integ_->sensitivities(t, S)) return fail(res, Outcome::kIntegratorError, integ_->last_error(), t, x);
+        if (!cvodes_->sensitivities(t, S)) return fail(res, Outcome::kIntegratorError, cvodes_->last_error(), t, x);
         Phi = Eigen::Map<const Jacobian>(S);
       }
       if (event == System::kHeelStrike) {
@@ -165,16 +179,20 @@ class HybridSimulator {
         flush_stats();
         return res;
       }
-      Mode after = mode_;
-      State xa = x;
       if (event == System::kLegsPass) {
-        after.armed = true;
+        // Arming changes event functions only, not the vector field: no saltation (S = I) and no
+        // restart. After a root return CVODES re-evaluates every event function at the root before
+        // going on (cvRcheck2), so the new definition is picked up consistently; a function that is
+        // exactly zero there is masked until it moves away from zero.
+        mode_.armed = true;
         res.arm_time = t;
-      } else {  // hip lock: qd3 = 0 from now on
-        after.locked = true;
-        xa[N - 1] = 0.0;
-        res.lock_time = t;
+        continue;
       }
+      Mode after = mode_;  // hip lock: qd3 = 0 from now on
+      State xa = x;
+      after.locked = true;
+      xa[N - 1] = 0.0;
+      res.lock_time = t;
       if (sens) Phi = saltation(event, t, x, mode_, t, xa, after, Jacobian::Identity()) * Phi;
       mode_ = after;
       x = xa;
@@ -237,7 +255,7 @@ class HybridSimulator {
 
   // Adds the finished segment's counters (CVODES counts from the last reinit).
   void flush_stats() {
-    if (!first_segment_) stats_->add(integ_->stats());
+    if (!first_segment_) stats_->add(current_->stats());
     first_segment_ = false;
   }
 
@@ -286,7 +304,9 @@ class HybridSimulator {
   IntegratorOptions opt_;
   int dirs_[System::kRoots];
   Mode mode_;
-  std::unique_ptr<CvodesIntegrator> integ_;
+  std::unique_ptr<ModeIntegrator> integ_;     // ERK, when chosen
+  std::unique_ptr<CvodesIntegrator> cvodes_;  // Adams/BDF, and every Jacobian
+  ModeIntegrator* current_ = nullptr;
   IntegratorStats* stats_ = nullptr;
   bool first_segment_ = true;
 };

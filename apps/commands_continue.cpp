@@ -1,0 +1,2 @@
+// `stridemap continue` (being written).
+#include "cli_common.hpp"

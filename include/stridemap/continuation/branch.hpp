@@ -1,0 +1,91 @@
+// A branch of fixed points x = F(x, p) of a parametric map, as computed by continuation: its points,
+// the bifurcations located between them and the labelled reason it ended. Also its JSON form, which
+// round-trips every double exactly, so a branch written to disk can be extended later and give the same
+// points as an uninterrupted run.
+#pragma once
+
+#include <Eigen/Dense>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "stridemap/floquet/floquet.hpp"
+
+namespace stridemap {
+
+// Test functions of codimension-one bifurcations of fixed points, from the non-trivial multipliers
+// lambda_i of F_x (structural zeros excluded). Each changes sign when a multiplier crosses:
+//   fold               prod (lambda_i - 1)                     (= det(F_x - I) up to a constant sign)
+//   period_doubling    prod (lambda_i + 1)                     (= det(F_x + I))
+//   neimark_sacker     prod_{i<j} (lambda_i lambda_j - 1)      (the bialternate product: continuous, also
+//                      zero at neutral saddles lambda_i lambda_j = 1 with real lambdas, which are discarded)
+struct TestFunctions {
+  double fold = 0.0, period_doubling = 0.0, neimark_sacker = 0.0;
+};
+TestFunctions test_functions(const FloquetResult& f);
+
+struct BranchPoint {
+  double p = 0.0;
+  Eigen::VectorXd x;
+  Eigen::VectorXd tangent;  // unit tangent (dx, dp) in the direction of continuation
+  double ds_next = 0.0;     // the arclength step the next point tries first
+  int newton_iterations = 0;
+  FloquetResult floquet;
+  TestFunctions tests;
+  double period = std::numeric_limits<double>::quiet_NaN();       // walkers: map time
+  double step_length = std::numeric_limits<double>::quiet_NaN();  // walkers: mean step length
+  std::string events;       // walkers: 'L'/'H' per step (see ParametricEvaluation)
+  std::string label;        // "" | "start" | "target" | "bound" | "pd_switch"
+};
+
+enum class BifurcationType { kFold, kBranchPoint, kPeriodDoubling, kNeimarkSacker, kEventSequenceChanged };
+const char* bifurcation_name(BifurcationType t);
+
+struct Bifurcation {
+  BifurcationType type = BifurcationType::kFold;
+  int after_point = 0;      // located between points after_point and after_point + 1
+  double p = 0.0;
+  Eigen::VectorXd x;
+  FloquetResult floquet;    // at the located point (event change: on the side of point after_point)
+  Multiplier critical;      // the multiplier on the unit circle (+1, -1, or the pair's Im > 0 member)
+  double accuracy = 0.0;    // width in p of the final bracket
+  int corrections = 0;      // corrected points spent locating it
+  bool located = true;      // false: the bracketing solve stopped early (see detail)
+  std::string detail;       // e.g. "events H -> L", "multiplier pair at angle 1.047"
+};
+
+enum class BranchEnd {
+  kRunning,          // not ended (being computed)
+  kReachedTarget,    // stopped exactly at the target parameter value
+  kMaxPoints,        // the point budget is used up
+  kFallBoundary,     // the map cannot be evaluated beyond here (no heel strike, invalid impact, fall);
+                     // end_detail names the map's outcome
+  kSolverFailed,     // the corrector failed down to the minimum step
+  kParameterBound,   // stopped exactly at p_min or p_max (the key's documented range)
+  kInterrupted,      // stopped by the caller (on_point returned false); can be resumed
+};
+const char* branch_end_name(BranchEnd e);
+
+struct Branch {
+  std::string parameter;
+  std::vector<std::string> coordinates;
+  int iterates = 1;                   // period of the points as orbits of the underlying map
+  std::vector<BranchPoint> points;
+  std::vector<Bifurcation> bifurcations;
+  BranchEnd end = BranchEnd::kRunning;
+  std::string end_outcome;            // fall boundary: the map's outcome name (no_heel_strike ...)
+  std::string end_detail;
+  long corrections = 0;               // corrected points computed (including failed attempts)
+  long map_evaluations = 0;           // F evaluations with derivatives
+};
+
+nlohmann::json branch_to_json(const Branch& b);
+Branch branch_from_json(const nlohmann::json& j);
+nlohmann::json bifurcation_to_json(const Bifurcation& b);
+nlohmann::json multiplier_to_json(const Multiplier& m);
+
+// A one-screen summary: points, stable ranges, bifurcations with their parameters, the end reason.
+std::string branch_summary(const Branch& b);
+
+}  // namespace stridemap

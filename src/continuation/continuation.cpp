@@ -1,0 +1,519 @@
+// Pseudo-arclength continuation with bifurcation detection and location (see the header).
+#include "stridemap/continuation/continuation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace stridemap {
+
+namespace {
+
+using Vec = Eigen::VectorXd;
+using Mat = Eigen::MatrixXd;
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+Vec join(const Vec& x, double p) {
+  Vec u(x.size() + 1);
+  u.head(x.size()) = x;
+  u[x.size()] = p;
+  return u;
+}
+
+// Newton on [G(u); c^T u - d] = 0, G(x, p) = F(x, p) - x, with the bordered Jacobian [G_x G_p; c^T].
+CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, const NewtonOptions& opt, Branch* stats) {
+  const int n = F.dim();
+  CorrectedPoint r;
+  if (stats) ++stats->corrections;
+  for (int it = 0;; ++it) {
+    ParametricEvaluation ev = F.evaluate(u.head(n), u[n], true);
+    if (stats) ++stats->map_evaluations;
+    if (!ev.ok) {
+      r.failure = ev.outcome;
+      r.detail = ev.detail;
+      r.x = u.head(n);
+      r.p = u[n];
+      r.iterations = it;
+      return r;
+    }
+    Vec res(n + 1);
+    res.head(n) = ev.value - u.head(n);
+    res[n] = c.dot(u) - d;
+    const double g = res.head(n).cwiseAbs().maxCoeff();
+    if (g <= opt.tolerance && std::abs(res[n]) <= 1e-12 * (1.0 + std::abs(d))) {
+      r.ok = true;
+      r.x = u.head(n);
+      r.p = u[n];
+      r.iterations = it;
+      r.at = std::move(ev);
+      return r;
+    }
+    if (it >= opt.max_iterations) {
+      r.failure = "newton";
+      r.detail = "no convergence in " + std::to_string(it) + " iterations (residual " + fmt(g) + ")";
+      return r;
+    }
+    Mat J(n + 1, n + 1);
+    J.topLeftCorner(n, n) = ev.F_x - Mat::Identity(n, n);
+    J.topRightCorner(n, 1) = ev.F_p;
+    J.row(n) = c.transpose();
+    const Vec du = J.fullPivLu().solve(-res);
+    if (!du.allFinite() || du.cwiseAbs().maxCoeff() > opt.max_correction) {
+      r.failure = "newton";
+      r.detail = "diverged (update " + fmt(du.cwiseAbs().maxCoeff()) + ")";
+      return r;
+    }
+    u += du;
+  }
+}
+
+// Unit tangent from [G_x G_p; t_prev^T] t = e_{n+1}: orthogonal to the residual's gradient, same sense.
+Vec bordered_tangent(const ParametricEvaluation& at, const Vec& t_prev) {
+  const int n = static_cast<int>(at.F_x.rows());
+  Mat J(n + 1, n + 1);
+  J.topLeftCorner(n, n) = at.F_x - Mat::Identity(n, n);
+  J.topRightCorner(n, 1) = at.F_p;
+  J.row(n) = t_prev.transpose();
+  Vec rhs = Vec::Zero(n + 1);
+  rhs[n] = 1.0;
+  Vec t = J.fullPivLu().solve(rhs);
+  return t / t.norm();
+}
+
+// Unit null vector of [G_x G_p] (for a first point, where no previous tangent fixes the sense).
+Vec null_tangent(const ParametricEvaluation& at) {
+  const int n = static_cast<int>(at.F_x.rows());
+  Mat J(n, n + 1);
+  J.leftCols(n) = at.F_x - Mat::Identity(n, n);
+  J.col(n) = at.F_p;
+  Eigen::JacobiSVD<Mat> svd(J, Eigen::ComputeFullV);
+  Vec t = svd.matrixV().col(n);
+  return t / t.norm();
+}
+
+bool sign_change(double a, double b) { return std::isfinite(a) && std::isfinite(b) && ((a < 0) != (b < 0)); }
+
+// The parameter limits a step from pa to pb crosses (target, p_min, p_max): the first one on the way.
+struct Limit {
+  bool crossed = false;
+  double value = 0.0;
+  BranchEnd end = BranchEnd::kRunning;
+};
+Limit crossed_limit(double pa, double pb, const ContinuationOptions& opt) {
+  Limit best;
+  double best_f = 2.0;
+  auto consider = [&](double L, BranchEnd e) {
+    if (!std::isfinite(L) || pa == L) return;
+    if (!((pa < L && pb >= L) || (pa > L && pb <= L))) return;
+    const double f = (L - pa) / (pb - pa);
+    if (f < best_f) {
+      best_f = f;
+      best = {true, L, e};
+    }
+  };
+  consider(opt.target, BranchEnd::kReachedTarget);
+  consider(opt.p_min, BranchEnd::kParameterBound);
+  consider(opt.p_max, BranchEnd::kParameterBound);
+  return best;
+}
+
+double test_value(const TestFunctions& t, BifurcationType k) {
+  switch (k) {
+    case BifurcationType::kFold:
+    case BifurcationType::kBranchPoint: return t.fold;
+    case BifurcationType::kPeriodDoubling: return t.period_doubling;
+    default: return t.neimark_sacker;
+  }
+}
+
+// The interval between two consecutive points: corrected points at arclength s along t_a.
+struct Interval {
+  ParametricMap& F;
+  const BranchPoint& a;
+  const BranchPoint& b;
+  const ContinuationOptions& opt;
+  Branch& stats;
+  Vec ua, ub, ta;
+  double sb;
+  Interval(ParametricMap& F_, const BranchPoint& a_, const BranchPoint& b_, const ContinuationOptions& o, Branch& st)
+      : F(F_), a(a_), b(b_), opt(o), stats(st) {
+    ua = join(a.x, a.p);
+    ub = join(b.x, b.p);
+    ta = a.tangent;
+    sb = ta.dot(ub - ua);
+  }
+  CorrectedPoint at(double s) {
+    const Vec guess = ua + (s / sb) * (ub - ua);
+    return newton(F, guess, ta, ta.dot(ua) + s, opt.newton, &stats);
+  }
+  double p_tolerance(double p) const { return opt.locate_tolerance * std::max(std::abs(p), 1e-3); }
+};
+
+Multiplier critical_multiplier(const FloquetResult& f, BifurcationType k, bool* complex_pair) {
+  Multiplier best;
+  double dist = std::numeric_limits<double>::infinity();
+  if (complex_pair) *complex_pair = false;
+  for (const Multiplier& m : f.multipliers) {
+    double d = 0.0;
+    if (k == BifurcationType::kPeriodDoubling) {
+      d = std::abs(m.value + 1.0);
+    } else if (k == BifurcationType::kNeimarkSacker) {
+      if (m.value.imag() < 0.0) continue;  // the pair's Im > 0 member stands for it
+      d = std::abs(m.abs() - 1.0);
+    } else {
+      d = std::abs(m.value - 1.0);
+    }
+    if (d < dist) {
+      dist = d;
+      best = m;
+    }
+  }
+  if (k == BifurcationType::kNeimarkSacker && complex_pair) {
+    // a complex pair of modulus ~1, not a neutral saddle (two real multipliers with product 1)
+    *complex_pair = std::abs(best.value.imag()) > 1e-9 && dist < 1e-4;
+  }
+  return best;
+}
+
+// Brent's method (zeroin) in s on the test function; every evaluation a corrected point on the branch.
+// B is the best estimate, C the other end of the bracket, A the previous B.
+struct Node {
+  double s, f, p;
+  BranchPoint point;
+};
+void locate_test(Interval& iv, BifurcationType kind, Bifurcation& out, double* s_found) {
+  Node A{0.0, test_value(iv.a.tests, kind), iv.a.p, iv.a};
+  Node B{iv.sb, test_value(iv.b.tests, kind), iv.b.p, iv.b};
+  Node C = A;
+  double d = B.s - A.s, e = d;
+  int used = 0;
+  bool located = false;
+  std::string why;
+  while (true) {
+    if ((B.f < 0) == (C.f < 0)) {
+      C = A;
+      d = e = B.s - A.s;
+    }
+    if (std::abs(C.f) < std::abs(B.f)) {
+      A = B;
+      B = C;
+      C = A;
+    }
+    const double tol_s = 4e-16 * std::abs(B.s) + 1e-15 * std::abs(iv.sb);
+    const double m = 0.5 * (C.s - B.s);
+    if (B.f == 0.0 || std::abs(C.p - B.p) <= iv.p_tolerance(B.p) || std::abs(m) <= tol_s) {
+      located = true;
+      break;
+    }
+    if (used >= iv.opt.locate_max_corrections) {
+      why = "bracketing solve stopped after " + std::to_string(used) + " corrections";
+      break;
+    }
+    if (std::abs(e) >= tol_s && std::abs(A.f) > std::abs(B.f)) {
+      double p, q;
+      const double s = B.f / A.f;
+      if (A.s == C.s) {  // secant
+        p = 2.0 * m * s;
+        q = 1.0 - s;
+      } else {  // inverse quadratic interpolation
+        const double qa = A.f / C.f, r = B.f / C.f;
+        p = s * (2.0 * m * qa * (qa - r) - (B.s - A.s) * (r - 1.0));
+        q = (qa - 1.0) * (r - 1.0) * (s - 1.0);
+      }
+      if (p > 0) q = -q;
+      p = std::abs(p);
+      if (2.0 * p < std::min(3.0 * m * q - std::abs(tol_s * q), std::abs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {  // interpolation not acceptable: bisect
+        d = m;
+        e = m;
+      }
+    } else {
+      d = m;
+      e = m;
+    }
+    A = B;
+    const double s_new = B.s + (std::abs(d) > tol_s ? d : (m > 0 ? tol_s : -tol_s));
+    const CorrectedPoint c = iv.at(s_new);
+    ++used;
+    if (!c.ok) {
+      why = "corrector failed at s = " + fmt(s_new) + ": " + c.failure + " " + c.detail;
+      break;
+    }
+    B.point = make_branch_point(c);
+    B = Node{s_new, test_value(B.point.tests, kind), c.p, B.point};
+  }
+  out.type = kind;
+  out.p = B.p;
+  out.x = B.point.x;
+  out.floquet = B.point.floquet;
+  out.accuracy = std::abs(C.p - B.p);
+  out.corrections = used;
+  out.located = located;
+  out.detail = why;
+  *s_found = B.s;
+}
+
+// Bisection in s on "same event sequence as point a".
+void locate_event(Interval& iv, Bifurcation& out, double* s_found) {
+  double lo = 0.0, hi = iv.sb, plo = iv.a.p, phi = iv.b.p;
+  BranchPoint before = iv.a;
+  std::string after_events = iv.b.events;
+  int used = 0;
+  out.located = true;
+  while (std::abs(phi - plo) > iv.p_tolerance(0.5 * (plo + phi)) && std::abs(hi - lo) > 1e-15 * std::abs(iv.sb)) {
+    if (used >= iv.opt.locate_max_corrections) {
+      out.located = false;
+      out.detail = "bisection stopped after " + std::to_string(used) + " corrections; ";
+      break;
+    }
+    const double mid = 0.5 * (lo + hi);
+    const CorrectedPoint c = iv.at(mid);
+    ++used;
+    if (!c.ok) {
+      out.located = false;
+      out.detail = "corrector failed at s = " + fmt(mid) + " (" + c.failure + " " + c.detail + "); ";
+      break;
+    }
+    if (c.at.events == iv.a.events) {
+      lo = mid;
+      plo = c.p;
+      before = make_branch_point(c);
+    } else {
+      hi = mid;
+      phi = c.p;
+      after_events = c.at.events;
+    }
+  }
+  out.type = BifurcationType::kEventSequenceChanged;
+  out.p = 0.5 * (plo + phi);
+  out.x = before.x;
+  out.floquet = before.floquet;
+  out.accuracy = std::abs(phi - plo);
+  out.corrections = used;
+  out.detail += "events " + iv.a.events + " -> " + after_events;
+  *s_found = 0.5 * (lo + hi);
+}
+
+void detect(ParametricMap& F, const BranchPoint& a, const BranchPoint& b, int index, const ContinuationOptions& opt,
+            Branch& br) {
+  Interval iv(F, a, b, opt, br);
+  if (!(iv.sb > 0.0)) return;
+  std::vector<std::pair<double, Bifurcation>> found;
+  if (opt.detect_events && a.events != b.events) {
+    Bifurcation f;
+    double s = 0.0;
+    locate_event(iv, f, &s);
+    f.after_point = index;
+    found.emplace_back(s, f);
+  }
+  const bool smooth = a.events == b.events && a.floquet.multipliers.size() == b.floquet.multipliers.size();
+  if (opt.detect_bifurcations && smooth) {
+    std::vector<BifurcationType> kinds;
+    // at a period-doubling switch point the doubled map has the multiplier +1 by construction
+    if (a.label != "pd_switch" && sign_change(a.tests.fold, b.tests.fold)) kinds.push_back(BifurcationType::kFold);
+    if (sign_change(a.tests.period_doubling, b.tests.period_doubling))
+      kinds.push_back(BifurcationType::kPeriodDoubling);
+    if (sign_change(a.tests.neimark_sacker, b.tests.neimark_sacker)) kinds.push_back(BifurcationType::kNeimarkSacker);
+    for (BifurcationType k : kinds) {
+      Bifurcation f;
+      double s = 0.0;
+      locate_test(iv, k, f, &s);
+      bool pair = true;
+      f.critical = critical_multiplier(f.floquet, k, &pair);
+      if (k == BifurcationType::kNeimarkSacker && !pair) continue;  // neutral saddle: no bifurcation
+      if (k == BifurcationType::kFold && (a.tangent[a.tangent.size() - 1] > 0) == (b.tangent[b.tangent.size() - 1] > 0))
+        f.type = BifurcationType::kBranchPoint;  // the parameter does not turn back: a branch point
+      if (k == BifurcationType::kNeimarkSacker) {
+        const std::string d = "angle " + fmt(f.critical.angle()) + " rad";
+        f.detail = f.detail.empty() ? d : d + "; " + f.detail;
+      }
+      f.after_point = index;
+      found.emplace_back(s, f);
+    }
+  }
+  std::sort(found.begin(), found.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (auto& [s, f] : found) br.bifurcations.push_back(std::move(f));
+}
+
+// One PALC step from the last point: the next point, or an end reason.
+struct StepOutcome {
+  bool ok = false;
+  BranchPoint point;
+  BranchEnd end = BranchEnd::kRunning;  // the branch ends with (or instead of) this point
+  std::string outcome, detail;
+};
+
+StepOutcome step(ParametricMap& F, const BranchPoint& a, const ContinuationOptions& opt, Branch& br) {
+  const int n = F.dim();
+  const Vec ua = join(a.x, a.p);
+  const Vec& ta = a.tangent;
+  Vec ep = Vec::Zero(n + 1);
+  ep[n] = 1.0;
+  double ds = a.ds_next;
+  std::string failure, detail;
+  bool map_failure = false;
+  StepOutcome out;
+  while (true) {
+    if (!(ds >= opt.ds_min)) {
+      out.end = map_failure ? BranchEnd::kFallBoundary : BranchEnd::kSolverFailed;
+      out.outcome = failure;
+      out.detail = "step below ds_min = " + fmt(opt.ds_min) + " at " + F.parameter_name() + " = " + fmt(a.p) +
+                   "; last failure: " + failure + (detail.empty() ? "" : " (" + detail + ")");
+      return out;
+    }
+    const Vec pred = ua + ds * ta;
+    Limit lim = crossed_limit(a.p, pred[n], opt);
+    CorrectedPoint c;
+    if (lim.crossed) {
+      Vec guess = ua + ((lim.value - a.p) / (pred[n] - a.p)) * (pred - ua);
+      guess[n] = lim.value;
+      c = newton(F, guess, ep, lim.value, opt.newton, &br);
+      if (c.ok && (join(c.x, c.p) - guess).norm() > ds) {
+        c.ok = false;
+        c.failure = "newton";
+        c.detail = "the point at the limit is not near the predicted one";
+      }
+    } else {
+      c = newton(F, pred, ta, ta.dot(ua) + ds, opt.newton, &br);
+      if (c.ok) {
+        lim = crossed_limit(a.p, c.p, opt);  // the corrected point overshoots a limit: hit it exactly
+        if (lim.crossed) {
+          const Vec uc = join(c.x, c.p);
+          Vec guess = ua + ((lim.value - a.p) / (c.p - a.p)) * (uc - ua);
+          guess[n] = lim.value;
+          c = newton(F, guess, ep, lim.value, opt.newton, &br);
+        }
+      }
+    }
+    if (!c.ok) {
+      failure = c.failure;
+      detail = c.detail;
+      map_failure = c.failure != "newton";
+      ds *= opt.shrink;
+      continue;
+    }
+    const Vec tb = bordered_tangent(c.at, ta);
+    const double angle = std::acos(std::clamp(ta.dot(tb), -1.0, 1.0));
+    if (!tb.allFinite() || (!lim.crossed && angle > opt.max_angle)) {
+      failure = "newton";
+      detail = "tangent turned by " + fmt(angle) + " rad in one step";
+      map_failure = false;
+      ds *= opt.shrink;
+      continue;
+    }
+    out.ok = true;
+    out.point = make_branch_point(c);
+    out.point.tangent = tb;
+    out.point.newton_iterations = c.iterations;
+    out.point.ds_next = c.iterations <= opt.easy_iterations ? std::min(ds * opt.grow, opt.ds_max) : ds;
+    if (lim.crossed) {
+      out.end = lim.end;
+      out.point.label = lim.end == BranchEnd::kReachedTarget ? "target" : "bound";
+    }
+    return out;
+  }
+}
+
+}  // namespace
+
+CorrectedPoint correct_at_parameter(ParametricMap& F, const Eigen::VectorXd& x, double p, const NewtonOptions& opt) {
+  const int n = F.dim();
+  Vec ep = Vec::Zero(n + 1);
+  ep[n] = 1.0;
+  return newton(F, join(x, p), ep, p, opt, nullptr);
+}
+
+BranchPoint make_branch_point(const CorrectedPoint& c) {
+  BranchPoint b;
+  b.p = c.p;
+  b.x = c.x;
+  b.newton_iterations = c.iterations;
+  b.floquet = floquet_multipliers(c.at.F_x, c.at.structural_zeros, c.at.structural_explanation);
+  b.tests = test_functions(b.floquet);
+  b.period = c.at.time;
+  b.step_length = c.at.step_length;
+  b.events = c.at.events;
+  return b;
+}
+
+Branch isol_to_branch(ParametricMap& F, const Eigen::VectorXd& x0, double p0, const ContinuationOptions& opt) {
+  Branch br;
+  br.parameter = F.parameter_name();
+  br.coordinates = F.coordinate_names();
+  br.iterates = F.iterates();
+  const int n = F.dim();
+  Vec ep = Vec::Zero(n + 1);
+  ep[n] = 1.0;
+  const CorrectedPoint c = newton(F, join(x0, p0), ep, p0, opt.newton, &br);
+  if (!c.ok) {
+    br.end = c.failure == "newton" ? BranchEnd::kSolverFailed : BranchEnd::kFallBoundary;
+    br.end_outcome = c.failure;
+    br.end_detail = "no fixed point at " + F.parameter_name() + " = " + fmt(p0) + ": " + c.detail;
+    return br;
+  }
+  BranchPoint a = make_branch_point(c);
+  a.tangent = null_tangent(c.at);
+  int sense = opt.direction;
+  if (sense == 0) sense = std::isfinite(opt.target) && opt.target < p0 ? -1 : 1;
+  if (a.tangent[n] * sense < 0) a.tangent = -a.tangent;
+  a.ds_next = opt.ds;
+  a.label = "start";
+  br.points.push_back(a);
+  if (opt.target == p0) {
+    br.end = BranchEnd::kReachedTarget;
+    return br;
+  }
+  if (opt.on_point && !opt.on_point(br)) {
+    br.end = BranchEnd::kInterrupted;
+    return br;
+  }
+  return extend_branch(F, std::move(br), opt);
+}
+
+Branch extend_branch(ParametricMap& F, Branch br, const ContinuationOptions& opt) {
+  br.end = BranchEnd::kRunning;
+  br.end_outcome.clear();
+  br.end_detail.clear();
+  if (br.points.empty()) {
+    br.end = BranchEnd::kSolverFailed;
+    br.end_detail = "no starting point";
+    return br;
+  }
+  while (true) {
+    if (static_cast<int>(br.points.size()) >= opt.max_points) {
+      br.end = BranchEnd::kMaxPoints;
+      br.end_detail = std::to_string(br.points.size()) + " points";
+      break;
+    }
+    const BranchPoint a = br.points.back();
+    StepOutcome s = step(F, a, opt, br);
+    if (!s.ok) {
+      br.end = s.end;
+      br.end_outcome = s.outcome;
+      br.end_detail = s.detail;
+      break;
+    }
+    detect(F, a, s.point, static_cast<int>(br.points.size()) - 1, opt, br);
+    br.points.push_back(std::move(s.point));
+    if (s.end != BranchEnd::kRunning) {
+      br.end = s.end;
+      br.end_detail = F.parameter_name() + " = " + fmt(br.points.back().p);
+      break;
+    }
+    if (opt.on_point && !opt.on_point(br)) {
+      br.end = BranchEnd::kInterrupted;
+      br.end_detail = "after " + std::to_string(br.points.size()) + " points";
+      break;
+    }
+  }
+  return br;
+}
+
+}  // namespace stridemap

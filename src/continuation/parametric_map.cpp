@@ -1,0 +1,192 @@
+// Parametric map families (see the header).
+#include "stridemap/continuation/parametric_map.hpp"
+
+#include <cmath>
+
+namespace stridemap {
+
+std::vector<std::string> ParametricMap::coordinate_names() const {
+  std::vector<std::string> names;
+  for (int i = 0; i < dim(); ++i) names.push_back("x" + std::to_string(i + 1));
+  return names;
+}
+
+// ---------------------------------------------------------------------------------------------------
+FunctionMap::FunctionMap(int n, std::string parameter, Value f, JacobianX f_x, JacobianP f_p)
+    : n_(n), parameter_(std::move(parameter)), f_(std::move(f)), fx_(std::move(f_x)), fp_(std::move(f_p)) {}
+
+ParametricEvaluation FunctionMap::evaluate(const Eigen::VectorXd& x, double p, bool derivatives) {
+  ParametricEvaluation ev;
+  ev.value = f_(x, p);
+  if (derivatives) {
+    if (fx_) {
+      ev.F_x = fx_(x, p);
+    } else {
+      ev.F_x.resize(n_, n_);
+      for (int j = 0; j < n_; ++j) {
+        const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
+        Eigen::VectorXd xp = x, xm = x;
+        xp[j] += h;
+        xm[j] -= h;
+        ev.F_x.col(j) = (f_(xp, p) - f_(xm, p)) / (2.0 * h);
+      }
+    }
+    if (fp_) {
+      ev.F_p = fp_(x, p);
+    } else {
+      const double h = 1e-6 * std::max(1.0, std::abs(p));
+      ev.F_p = (f_(x, p + h) - f_(x, p - h)) / (2.0 * h);
+    }
+  }
+  ev.ok = ev.value.allFinite() && (!derivatives || (ev.F_x.allFinite() && ev.F_p.allFinite()));
+  ev.outcome = ev.ok ? "ok" : "not_finite";
+  if (!ev.ok) ev.detail = "F(x, p) or its derivatives are not finite";
+  return ev;
+}
+
+std::unique_ptr<ParametricMap> FunctionMap::doubled() const {
+  return std::make_unique<IteratedMap>(std::make_shared<FunctionMap>(*this), 2);
+}
+
+// ---------------------------------------------------------------------------------------------------
+IteratedMap::IteratedMap(std::shared_ptr<ParametricMap> base, int k) : base_(std::move(base)), k_(k) {
+  if (k_ < 1) throw std::invalid_argument("IteratedMap: k must be at least 1");
+}
+
+ParametricEvaluation IteratedMap::evaluate(const Eigen::VectorXd& x0, double p, bool derivatives) {
+  ParametricEvaluation out;
+  const int n = dim();
+  Eigen::VectorXd x = x0;
+  if (derivatives) {
+    out.F_x = Eigen::MatrixXd::Identity(n, n);
+    out.F_p = Eigen::VectorXd::Zero(n);
+  }
+  double time = 0.0, length = 0.0;
+  int steps = 0;
+  for (int i = 0; i < k_; ++i) {
+    ParametricEvaluation e = base_->evaluate(x, p, derivatives);
+    if (!e.ok) {
+      e.detail = "iterate " + std::to_string(i + 1) + " of " + std::to_string(k_) + ": " + e.detail;
+      e.value.resize(0);
+      return e;
+    }
+    if (derivatives) {
+      out.F_p = e.F_x * out.F_p + e.F_p;  // chain rule, Eq. in the header
+      out.F_x = e.F_x * out.F_x;
+    }
+    x = e.value;
+    out.events += e.events;
+    out.structural_zeros = std::max(out.structural_zeros, e.structural_zeros);
+    out.structural_explanation = e.structural_explanation;
+    time += e.time;
+    length += e.step_length;
+    ++steps;
+  }
+  out.ok = true;
+  out.outcome = "ok";
+  out.value = x;
+  out.time = time;
+  out.step_length = length / steps;
+  return out;
+}
+
+std::unique_ptr<ParametricMap> IteratedMap::doubled() const { return std::make_unique<IteratedMap>(base_, 2 * k_); }
+
+// ---------------------------------------------------------------------------------------------------
+void check_continuation_key(const std::string& key) {
+  const ParamSpec* s = find_parameter(key);
+  if (!s) throw ConfigError("unknown config key '" + key + "' (did you mean '" + nearest_parameter(key) + "'?)");
+  if (s->type != ParamType::kNumber) {
+    const char* what = s->type == ParamType::kInteger  ? "an integer"
+                       : s->type == ParamType::kString ? "a string"
+                       : s->type == ParamType::kVector ? "a vector"
+                                                       : "a list of strings";
+    throw ConfigError(key + ": cannot be continued, it is " + std::string(what) +
+                      " key; continuation needs a real-valued (number) key");
+  }
+}
+
+ReturnMapFamily::ReturnMapFamily(ReturnMap& map, const std::string& key) : map_(&map), key_(key) {
+  check_continuation_key(key);
+  const ParamSpec* s = find_parameter(key);
+  lo_ = s->min;
+  hi_ = s->max;
+}
+
+ReturnMapFamily::ReturnMapFamily(std::unique_ptr<ReturnMap> map, const std::string& key)
+    : ReturnMapFamily(*map, key) {
+  owned_ = std::move(map);
+}
+
+bool ReturnMapFamily::set(double p, std::string* why) {
+  if (!(p >= lo_ && p <= hi_)) {
+    if (why) *why = key_ + " = " + std::to_string(p) + " is outside its range [" + std::to_string(lo_) + ", " +
+                    std::to_string(hi_) + "]";
+    return false;
+  }
+  if (map_->parameter(key_) != p) map_->set_parameter(key_, p);
+  return true;
+}
+
+ParametricEvaluation ReturnMapFamily::evaluate(const Eigen::VectorXd& x, double p, bool derivatives) {
+  ParametricEvaluation out;
+  std::string why;
+  if (!set(p, &why)) {
+    out.outcome = "parameter_out_of_bounds";
+    out.detail = why;
+    return out;
+  }
+  const MapEvaluation ev = map_->evaluate(x, derivatives);
+  if (!ev.ok) {
+    out.outcome = outcome_name(ev.outcome);
+    out.detail = ev.detail;
+    return out;
+  }
+  out.ok = true;
+  out.outcome = "ok";
+  out.value = ev.x_next;
+  out.time = ev.time;
+  out.step_length = ev.steps.empty() ? 0.0 : ev.length / static_cast<double>(ev.steps.size());
+  for (const StepSummary& s : ev.steps) out.events += s.lock_time >= 0.0 ? 'L' : 'H';
+  out.structural_zeros = map_->structural_zero_count(ev);
+  out.structural_explanation = map_->structural_zero_explanation(ev);
+  if (derivatives) {
+    out.F_x = ev.jacobian;
+    // F_p by central differences, h = 1e-6 max(1, |p|); one-sided where a side cannot be evaluated
+    // (a bound of the key, or the map failing on one side of a fall boundary).
+    const double h = 1e-6 * std::max(1.0, std::abs(p));
+    Eigen::VectorXd plus, minus;
+    if (set(p + h, nullptr)) {
+      const MapEvaluation e = map_->evaluate(x, false);
+      if (e.ok) plus = e.x_next;
+    }
+    if (set(p - h, nullptr)) {
+      const MapEvaluation e = map_->evaluate(x, false);
+      if (e.ok) minus = e.x_next;
+    }
+    set(p, nullptr);
+    if (plus.size() && minus.size()) {
+      out.F_p = (plus - minus) / (2.0 * h);
+    } else if (plus.size()) {
+      out.F_p = (plus - ev.x_next) / h;
+    } else if (minus.size()) {
+      out.F_p = (ev.x_next - minus) / h;
+    } else {
+      out = ParametricEvaluation{};
+      out.outcome = "derivative_failed";
+      out.detail = "dF/d" + key_ + ": the map fails on both sides of " + key_ + " = " + std::to_string(p);
+      return out;
+    }
+  }
+  return out;
+}
+
+std::unique_ptr<ParametricMap> ReturnMapFamily::doubled() const {
+  Config c = map_->config();
+  c.set_value("section.period", static_cast<double>(2 * map_->period()));
+  std::unique_ptr<ReturnMap> m = make_return_map(c);
+  m->set_integrator(map_->integrator());
+  return std::make_unique<ReturnMapFamily>(std::move(m), key_);
+}
+
+}  // namespace stridemap
