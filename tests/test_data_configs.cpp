@@ -94,6 +94,15 @@ TEST(DataConfigs, SimulateAndAnalyze) {
       EXPECT_TRUE(a.has_finite);
       EXPECT_LT(a.exact_vs_finite, 1e-6);
       EXPECT_TRUE(a.exact.trivial_split_ok);
+      // converged: tightening the integrator tolerances tenfold moves the multipliers < 1e-7
+      IntegratorOptions tight = map->integrator();
+      tight.rtol /= 10;
+      tight.atol /= 10;
+      map->set_integrator(tight);
+      const FixedPointResult b = find_fixed_point(*map, a.fixed_point.x);
+      ASSERT_TRUE(b.converged) << b.reason;
+      const FloquetResult fb = floquet_multipliers(b.at.jacobian, map->structural_zero_count(b.at));
+      EXPECT_LT(multiplier_distance(a.exact.multipliers, fb.multipliers), 1e-7);
     }
   }
 }

@@ -173,3 +173,35 @@ TEST(FixedPoint, FailureIsLabelledNotThrown) {
   EXPECT_FALSE(r.converged);
   EXPECT_FALSE(r.reason.empty());
 }
+
+TEST(Biped3d, PassiveUnstableGaitFoundByMultipleShooting) {
+  auto map = make_return_map(data("passive_3d.yaml"));
+  const FixedPointResult s = solve(*map, "single");
+  const FixedPointResult m = solve(*map, "multiple");
+  ASSERT_TRUE(s.converged) << s.reason;
+  ASSERT_TRUE(m.converged) << m.reason;
+  EXPECT_LT((s.x - m.x).cwiseAbs().maxCoeff(), 1e-8);
+  const FloquetResult f = floquet_multipliers(m.at.jacobian, map->structural_zero_count(m.at));
+  EXPECT_GT(f.spectral_radius, 1.0);
+}
+
+TEST(Falls, EachIsALabelledOutcome) {
+  // no heel strike within the time limit
+  Config c = data("compass_gait.yaml");
+  c.set_value("falls.max_step_time", 0.2);
+  EXPECT_EQ(make_return_map(c)->evaluate(make_return_map(c)->initial_state(), false).outcome,
+            Outcome::kNoHeelStrike);
+  // the hip falls below its limit: start the compass gait far too slowly
+  Config d = data("compass_gait.yaml");
+  d.set_value("initial.qd", std::vector<double>{0.1, 0.0});
+  auto md = make_return_map(d);
+  EXPECT_EQ(md->evaluate(md->initial_state(), false).outcome, Outcome::kHipTooLow);
+  // roll beyond its limit: passive 3D
+  Config e = data("passive_3d.yaml");
+  e.set_value("falls.max_roll", 0.05);
+  auto me = make_return_map(e);
+  const MapEvaluation ev = me->evaluate(me->initial_state(), false);
+  EXPECT_FALSE(ev.ok);
+  EXPECT_EQ(ev.outcome, Outcome::kRollLimit);
+  EXPECT_FALSE(ev.detail.empty());
+}
