@@ -38,6 +38,13 @@ add_library(stridemap
   src/fixedpoint/design.cpp
   src/floquet/floquet.cpp
   src/report/stability_report.cpp
+  src/robustness/disturbance.cpp
+  src/robustness/walker.cpp
+  src/robustness/sweep.cpp
+  src/robustness/measures.cpp
+  src/robustness/gsn.cpp
+  src/robustness/mfpt.cpp
+  src/diagrams/diagrams.cpp
   src/continuation/parametric_map.cpp
   src/continuation/branch.cpp
   src/continuation/continuation.cpp
@@ -47,14 +54,15 @@ add_library(stridemap::stridemap ALIAS stridemap)
 target_include_directories(stridemap PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(stridemap PUBLIC Eigen3::Eigen SUNDIALS::cvodes_shared SUNDIALS::arkode_shared Ceres::ceres nlohmann_json::nlohmann_json
+target_link_libraries(stridemap PUBLIC Eigen3::Eigen SUNDIALS::cvodes_shared SUNDIALS::arkode_shared Ceres::ceres nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE yaml-cpp)
 target_compile_options(stridemap PRIVATE -Wall -Wextra)
 
-add_executable(stridemap_cli apps/stridemap.cpp apps/commands_model.cpp apps/commands_simulate.cpp apps/commands_analyze.cpp apps/commands_design.cpp apps/commands_continue.cpp)
+add_executable(stridemap_cli apps/stridemap.cpp apps/commands_model.cpp apps/commands_simulate.cpp apps/commands_analyze.cpp apps/commands_design.cpp apps/commands_robustness.cpp apps/commands_diagrams.cpp apps/commands_continue.cpp)
 set_target_properties(stridemap_cli PROPERTIES OUTPUT_NAME stridemap)
 target_link_libraries(stridemap_cli PRIVATE stridemap nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(stridemap_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(stridemap_cli PRIVATE STRIDEMAP_ANALYSIS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/analysis")
 
 include(GNUInstallDirs)
 install(TARGETS stridemap EXPORT stridemapTargets

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "stridemap/config/scenario.hpp"
+#include "stridemap/diagrams/diagrams.hpp"
 
 namespace stridemap::cli {
 
@@ -39,5 +40,12 @@ int run_impact(const CommonOptions& o, const std::string& q, const std::string& 
 int run_simulate(const CommonOptions& o, long steps, const std::string& out_dir);
 int run_design(const CommonOptions& o, const std::string& free_keys, const std::string& targets, bool guess_by_sim);
 int run_analyze(const CommonOptions& o, const std::string& markdown_path, const std::string& method);
+int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads);
+int run_continue(const CommonOptions& o, const std::string& key, double from, double to, long max_points,
+                 const std::string& out_dir, double step, bool switch_pd);
+int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, const std::string& out_dir,
+                      bool plot);
+int run_stability_map(const CommonOptions& o, const std::string& x, const std::string& y, int threads,
+                      const std::string& out_dir, bool plot);
 
 }  // namespace stridemap::cli

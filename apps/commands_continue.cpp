@@ -1,2 +1,366 @@
-// `stridemap continue` (being written).
+// `stridemap continue`: a branch of limit cycles (fixed points of the config's return map) continued in
+// one numeric config key, with its bifurcations located, optionally the period-2 branch from the first
+// period doubling (--switch-pd).
+//
+// Rhythm: validate every input (key, range of --from/--to, --step, an --out directory holding another
+// command's branch) -> find the starting cycle -> continue -> write -> report. Nothing is written before
+// the input is validated. With --out DIR the branch is checkpointed to DIR/branch.json while it grows;
+// running the same command again (same key, from, to, step, --switch-pd and config text) resumes from
+// the last stored point and gives the same branch as an uninterrupted run. Ctrl-C stops after the
+// current point, writes the files and exits with 130.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
 #include "cli_common.hpp"
+#include "stridemap/continuation/branch_switching.hpp"
+#include "stridemap/continuation/continuation.hpp"
+#include "stridemap/fixedpoint/fixed_point.hpp"
+
+namespace stridemap::cli {
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_sigint(int) { g_interrupted = 1; }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
+
+// FNV-1a, 64 bit: identifies the config text (file and --set overrides) in the resume fingerprint.
+std::string fnv1a_hex(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string g12(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// branch.csv: param, coordinates, period, step_length, spectral_radius, stable, events, label, then the
+// non-trivial multipliers (re, im) in decreasing modulus.
+std::string branch_csv(const Branch& b) {
+  size_t nm = 0;
+  for (const BranchPoint& p : b.points) nm = std::max(nm, p.floquet.multipliers.size());
+  std::ostringstream o;
+  o << "param";
+  for (const std::string& c : b.coordinates) o << "," << c;
+  o << ",period,step_length,spectral_radius,stable,events,label";
+  for (size_t k = 1; k <= nm; ++k) o << ",mult" << k << "_re,mult" << k << "_im";
+  o << "\n";
+  for (const BranchPoint& p : b.points) {
+    o << csv_number(p.p);
+    for (int i = 0; i < p.x.size(); ++i) o << "," << csv_number(p.x[i]);
+    o << "," << csv_number(p.period) << "," << csv_number(p.step_length) << ","
+      << csv_number(p.floquet.spectral_radius) << "," << (p.floquet.stable ? 1 : 0) << "," << p.events << ","
+      << p.label;
+    for (size_t k = 0; k < nm; ++k) {
+      if (k < p.floquet.multipliers.size()) {
+        o << "," << csv_number(p.floquet.multipliers[k].value.real()) << ","
+          << csv_number(p.floquet.multipliers[k].value.imag());
+      } else {
+        o << ",,";
+      }
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+// The compact JSON of a branch for stdout: per point the figures of branch.csv.
+json branch_report_json(const Branch& b) {
+  json j;
+  j["parameter"] = b.parameter;
+  j["period"] = b.iterates;
+  j["coordinates"] = b.coordinates;
+  j["end"] = branch_end_name(b.end);
+  j["end_outcome"] = b.end_outcome;
+  j["end_detail"] = b.end_detail;
+  j["corrections"] = b.corrections;
+  j["map_evaluations"] = b.map_evaluations;
+  j["bifurcations"] = json::array();
+  for (const Bifurcation& f : b.bifurcations) j["bifurcations"].push_back(bifurcation_to_json(f));
+  j["points"] = json::array();
+  for (const BranchPoint& p : b.points) {
+    json q;
+    q["param"] = p.p;
+    q["x"] = vec_json(p.x);
+    q["period"] = std::isfinite(p.period) ? json(p.period) : json(nullptr);
+    q["step_length"] = std::isfinite(p.step_length) ? json(p.step_length) : json(nullptr);
+    q["spectral_radius"] = p.floquet.spectral_radius;
+    q["stable"] = p.floquet.stable;
+    q["events"] = p.events;
+    q["label"] = p.label;
+    json m = json::array();
+    for (const Multiplier& z : p.floquet.multipliers) m.push_back({z.value.real(), z.value.imag()});
+    q["multipliers"] = m;
+    j["points"].push_back(q);
+  }
+  return j;
+}
+
+struct Output {
+  std::string dir;
+  json fingerprint;
+  std::string path(const std::string& name) const { return dir + "/" + name; }
+  void checkpoint(const std::string& name, const Branch& b) const {
+    json j;
+    j["fingerprint"] = fingerprint;
+    j["branch"] = branch_to_json(b);
+    write_file_atomic(path(name + ".json"), j.dump());
+  }
+  void finish(const Branch& b1, const Branch* b2) const {
+    checkpoint("branch", b1);
+    write_file_atomic(path("branch.csv"), branch_csv(b1));
+    json bif;
+    bif["parameter"] = b1.parameter;
+    bif["bifurcations"] = json::array();
+    for (const Branch* b : {&b1, b2}) {
+      if (!b) continue;
+      for (const Bifurcation& f : b->bifurcations) {
+        json e = bifurcation_to_json(f);
+        e["branch_period"] = b->iterates;
+        bif["bifurcations"].push_back(e);
+      }
+    }
+    if (b2) {
+      checkpoint("branch_period2", *b2);
+      write_file_atomic(path("branch_period2.csv"), branch_csv(*b2));
+    }
+    write_file_atomic(path("bifurcations.json"), bif.dump(2));
+  }
+};
+
+// A stored branch of this command (or nothing); another command's branch is an input error.
+bool load_stored(const Output& out, const std::string& name, Branch& b) {
+  const std::string file = out.path(name + ".json");
+  if (out.dir.empty() || !file_exists(file)) return false;
+  json j;
+  try {
+    j = json::parse(read_text(file));
+    if (j.at("fingerprint") != out.fingerprint)
+      throw ConfigError("--out " + out.dir + ": " + file + " holds a branch of a different command (" +
+                        j.at("fingerprint").dump() + "); use another directory or remove it");
+    b = branch_from_json(j.at("branch"));
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ConfigError("--out " + out.dir + ": " + file + " is not a branch written by `stridemap continue` (" +
+                      e.what() + "); use another directory or remove it");
+  }
+  return true;
+}
+
+bool resumable(const Branch& b, long max_points) {
+  return b.end == BranchEnd::kInterrupted || b.end == BranchEnd::kRunning ||
+         (b.end == BranchEnd::kMaxPoints && static_cast<long>(b.points.size()) < max_points);
+}
+
+}  // namespace
+
+int run_continue(const CommonOptions& o, const std::string& key, double from, double to, long max_points,
+                 const std::string& out_dir, double step, bool switch_pd) {
+  // ---- validate the input: nothing is computed or written before this is done
+  try {
+    check_continuation_key(key);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("--param: ") + e.what());
+  }
+  Config c = load_config(o);
+  const ParamSpec* spec = find_parameter(key);
+  auto in_range = [&](const std::string& option, double v) {
+    if (!std::isfinite(v) || v < spec->min || v > spec->max)
+      throw ConfigError(option + ": " + key + " = " + g12(v) + " is outside its range [" + g12(spec->min) + ", " +
+                        g12(spec->max) + "]");
+  };
+  if (!std::isnan(from)) {
+    in_range("--from", from);
+    c.set_value(key, from);
+  }
+  in_range("--to", to);
+  const double p0 = c.number(key);
+  if (to == p0) throw ConfigError("--to: equals the starting value " + key + " = " + g12(p0) + "; nothing to continue");
+  if (!(step > 0.0) || !std::isfinite(step)) throw ConfigError("--step: must be a positive number");
+  if (max_points < 2) throw ConfigError("--max-points: must be at least 2");
+
+  Output out;
+  out.dir = out_dir;
+  std::string text = read_text(o.config_path);
+  for (const std::string& s : o.sets) text += "\n--set " + s;
+  out.fingerprint = {{"command", "continue"}, {"param", key},          {"from", p0},
+                     {"to", to},              {"step", step},          {"switch_pd", switch_pd},
+                     {"config_hash", fnv1a_hex(text)}};
+  Branch stored1, stored2;
+  const bool have1 = load_stored(out, "branch", stored1);
+  const bool have2 = have1 && switch_pd && load_stored(out, "branch_period2", stored2);
+
+  std::unique_ptr<ReturnMap> map = make_return_map(c);
+  ReturnMapFamily family(*map, key);
+  ContinuationOptions opt;
+  opt.target = to;
+  opt.parameter_scale = std::abs(to - p0);  // the whole range counts 1 in the arclength, whatever the key's units
+  opt.ds = step;
+  opt.ds_max = 10.0 * step;
+  opt.ds_min = 1e-6 * step;
+  opt.p_min = spec->min;
+  opt.p_max = spec->max;
+  opt.max_points = static_cast<int>(std::min<long>(max_points, 1000000));
+
+  // ---- the starting cycle
+  Eigen::VectorXd x0;
+  if (!have1) {
+    FixedPointResult r = find_fixed_point(*map, map->initial_state());
+    if (!r.converged) {
+      bool ok = false;
+      const Eigen::VectorXd g = guess_by_iteration(*map, map->initial_state(), 20, &ok);
+      if (ok) r = find_fixed_point(*map, g);
+    }
+    if (!r.converged) {
+      std::cerr << "stridemap continue: no limit cycle at " << key << " = " << g12(p0)
+                << " to start from (from the initial state and after 20 map iterations): " << r.reason << "\n";
+      return 1;
+    }
+    x0 = r.x;
+    const ParametricEvaluation ev = family.evaluate(x0, p0, true);
+    if (ev.ok && ev.F_p.cwiseAbs().maxCoeff() == 0.0)
+      throw ConfigError("--param " + key + ": does not affect the " + map->model_type() +
+                        " model (the return map does not change with it)");
+  }
+  if (!out.dir.empty()) ensure_directory(out.dir);
+
+  // ---- continue, with progress on a terminal and checkpoints
+  const bool progress = isatty(STDERR_FILENO) != 0;
+  const auto t_start = std::chrono::steady_clock::now();
+  auto last_write = t_start;
+  std::string phase = "branch";
+  size_t reported_bifurcations = 0;
+  opt.on_point = [&](const Branch& b) {
+    if (progress) {
+      const BranchPoint& p = b.points.back();
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "[continue period %d] point %zu  %s = %.10g  %s  rho %.6f  next ds %.3g\n",
+                    b.iterates, b.points.size() - 1, key.c_str(), p.p, p.floquet.stable ? "stable  " : "unstable",
+                    p.floquet.spectral_radius, p.ds_next);
+      std::cerr << buf;
+      for (size_t i = reported_bifurcations; i < b.bifurcations.size(); ++i)
+        std::cerr << "[continue period " << b.iterates << "]   " << bifurcation_name(b.bifurcations[i].type) << " at "
+                  << key << " = " << g12(b.bifurcations[i].p) << "\n";
+    }
+    reported_bifurcations = b.bifurcations.size();
+    const auto now = std::chrono::steady_clock::now();
+    if (!out.dir.empty() && std::chrono::duration<double>(now - last_write).count() > 1.0) {
+      out.checkpoint(phase, b);
+      last_write = now;
+    }
+    return g_interrupted == 0;
+  };
+  g_interrupted = 0;
+  auto previous = std::signal(SIGINT, on_sigint);
+
+  bool resumed = false;
+  Branch br1;
+  if (have1) {
+    resumed = resumable(stored1, max_points);
+    reported_bifurcations = stored1.bifurcations.size();
+    br1 = resumed ? extend_branch(family, stored1, opt) : stored1;
+  } else {
+    br1 = isol_to_branch(family, x0, p0, opt);
+  }
+
+  Branch br2;
+  bool has2 = false;
+  const Bifurcation* pd = nullptr;
+  for (const Bifurcation& f : br1.bifurcations)
+    if (f.type == BifurcationType::kPeriodDoubling) {
+      pd = &f;
+      break;
+    }
+  std::unique_ptr<ParametricMap> doubled;
+  if (switch_pd && pd && br1.end != BranchEnd::kInterrupted) {
+    doubled = family.doubled();
+    phase = "branch_period2";
+    ContinuationOptions opt2 = opt;
+    opt2.ds = 0.5 * step;  // the period-2 branch leaves the switch point along the eigenvector
+    reported_bifurcations = have2 ? stored2.bifurcations.size() : 0;
+    if (have2) {
+      const bool again = resumable(stored2, max_points);
+      resumed = resumed || again;
+      br2 = again ? extend_branch(*doubled, stored2, opt2) : stored2;
+    } else {
+      br2 = pd_to_doubled_branch(*doubled, *pd, opt2);
+    }
+    has2 = true;
+  }
+  std::signal(SIGINT, previous);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const bool interrupted = br1.end == BranchEnd::kInterrupted || (has2 && br2.end == BranchEnd::kInterrupted);
+
+  // ---- write and report
+  if (!out.dir.empty()) out.finish(br1, has2 ? &br2 : nullptr);
+  if (o.json) {
+    json j;
+    j["config"] = o.config_path;
+    j["model"] = map->model_type();
+    j["map"] = map->kind();
+    j["parameter"] = key;
+    j["from"] = p0;
+    j["to"] = to;
+    j["resumed"] = resumed;
+    j["seconds"] = seconds;
+    j["branch"] = branch_report_json(br1);
+    j["period2"] = has2 ? branch_report_json(br2) : json(nullptr);
+    if (switch_pd && !pd) j["period2_note"] = "no period doubling on the branch (yet): nothing to switch to";
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "stridemap continue: " << o.config_path << " (" << map->model_type() << ", " << map->kind()
+              << " map) in " << key << " from " << g12(p0) << " to " << g12(to) << (resumed ? " (resumed)" : "")
+              << "\n"
+              << branch_summary(br1);
+    if (has2) std::cout << branch_summary(br2);
+    if (switch_pd && !pd) std::cout << "--switch-pd: no period doubling on the branch (yet), nothing to switch to\n";
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "%ld corrected points, %ld map evaluations with derivatives, %.2f s\n",
+                  br1.corrections + br2.corrections, br1.map_evaluations + br2.map_evaluations, seconds);
+    std::cout << buf;
+    if (!out.dir.empty())
+      std::cout << "wrote " << out.path("branch.csv") << ", branch.json, bifurcations.json"
+                << (has2 ? ", branch_period2.csv, branch_period2.json" : "") << "\n";
+  }
+  if (interrupted) {
+    std::cerr << "stridemap continue: interrupted"
+              << (out.dir.empty() ? "" : "; run the same command again to resume from " + out.path("branch.json"))
+              << "\n";
+    return 130;
+  }
+  return 0;
+}
+
+}  // namespace stridemap::cli

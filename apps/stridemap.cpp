@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <iostream>
+#include <limits>
 
 #include "cli_common.hpp"
 
@@ -57,6 +58,61 @@ int main(int argc, char** argv) {
   design->add_option("--target", targets, "comma-separated FEATURE=VALUE (q2=-0.19,step_time=0.725)")->required();
   design->add_flag("--guess-by-simulation", guess_sim, "start from the state after 20 map iterations");
 
+  CommonOptions od_o;
+  OrbitDiagramOptions od;
+  std::string od_out;
+  bool od_plot = false;
+  auto* orbit = app.add_subcommand("orbit-diagram", "brute-force orbit diagram: per-step values past transients");
+  add_common(orbit, od_o);
+  orbit->add_option("--param", od.key, "numeric config key to sweep")->required();
+  orbit->add_option("--from", od.from, "first value")->required();
+  orbit->add_option("--to", od.to, "last value")->required();
+  orbit->add_option("--n", od.n, "number of values (default 50)");
+  orbit->add_option("--transient", od.transient, "map evaluations discarded per value (default 400)");
+  orbit->add_option("--record", od.record, "map evaluations recorded per value (default 64)");
+  orbit->add_option("--out", od_out, "output directory for orbit.csv, orbit.json");
+  orbit->add_flag("--plot", od_plot, "also draw DIR/orbit_diagram.png/.svg (analysis/plot_orbit_diagram.py)");
+
+  CommonOptions sm_o;
+  std::string sm_x, sm_y, sm_out;
+  int sm_threads = 0;
+  bool sm_plot = false;
+  auto* smap = app.add_subcommand("stability-map", "outcome, spectral radius and period on a grid of two parameters");
+  add_common(smap, sm_o);
+  smap->add_option("--x", sm_x, "KEY:FROM:TO:N")->required();
+  smap->add_option("--y", sm_y, "KEY:FROM:TO:N")->required();
+  smap->add_option("--threads", sm_threads, "worker threads (default: all cores); results do not depend on it");
+  smap->add_option("--out", sm_out, "output directory for stability_map.csv, stability_map.json");
+  smap->add_flag("--plot", sm_plot, "also draw DIR/stability_map.png/.svg (analysis/plot_stability_map.py)");
+
+  CommonOptions co_o;
+  std::string co_key, co_out;
+  double co_from = std::numeric_limits<double>::quiet_NaN(), co_to = 0.0, co_step = 0.01;
+  long co_max_points = 200;
+  bool co_switch = false;
+  auto* cont = app.add_subcommand("continue", "branch of limit cycles in one numeric key, bifurcations located");
+  add_common(cont, co_o);
+  cont->add_option("--param", co_key, "numeric config key to continue in (ground.slope, ...)")->required();
+  cont->add_option("--from", co_from, "starting value (default: the config's value)");
+  cont->add_option("--to", co_to, "target value: the branch stops exactly there")->required();
+  cont->add_option("--max-points", co_max_points, "largest number of points on a branch (default 200)");
+  cont->add_option("--out", co_out, "directory for branch.csv, branch.json, bifurcations.json (resumable)");
+  cont->add_option("--step", co_step, "first arclength step, the range |to - from| counting 1 (default 0.01; adapts in [1e-6, 10] x)");
+  cont->add_flag("--switch-pd", co_switch, "at the first period doubling, also continue the period-2 branch");
+
+  CommonOptions rb_o;
+  std::string rb_measure, rb_out;
+  int rb_threads = 0;
+  auto* robust = app.add_subcommand("robustness", "robustness under disturbances: survival, push limits, recovery, "
+                                                  "gait sensitivity norm, basin slices, first-passage time");
+  add_common(robust, rb_o);
+  robust->add_option("--measure", rb_measure, "survival | recovery | push_map | push_limit | gsn | basin | mfpt")
+      ->required()
+      ->check(CLI::IsMember({"survival", "recovery", "push_map", "push_limit", "gsn", "basin", "mfpt"}));
+  robust->add_option("--out", rb_out, "directory for MEASURE.csv, MEASURE.json and the resumable journals");
+  robust->add_option("--threads", rb_threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+
   bool markdown = false;
   auto* keys = app.add_subcommand("keys", "list every config key with units, default, bounds and meaning");
   keys->add_flag("--markdown", markdown, "print as a Markdown table");
@@ -68,7 +124,11 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sim) return run_simulate(sim_o, steps, out_dir);
+    if (*robust) return run_robustness(rb_o, rb_measure, rb_out, rb_threads);
+    if (*orbit) return run_orbit_diagram(od_o, od, od_out, od_plot);
+    if (*smap) return run_stability_map(sm_o, sm_x, sm_y, sm_threads, sm_out, sm_plot);
     if (*design) return run_design(de_o, free_keys, targets, guess_sim);
+    if (*cont) return run_continue(co_o, co_key, co_from, co_to, co_max_points, co_out, co_step, co_switch);
     if (*analyze) return run_analyze(an_o, md_path, method);
     if (*model) return run_model(model_o, q, qd, side);
     if (*impact) return run_impact(impact_o, q, qd, side, inverse);

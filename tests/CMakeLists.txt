@@ -7,6 +7,7 @@ add_executable(stridemap_tests
   test_config.cpp
   test_return_map.cpp
   test_data_configs.cpp
+  test_diagrams.cpp
   test_continuation.cpp
 )
 target_link_libraries(stridemap_tests PRIVATE stridemap GTest::gtest_main)

@@ -62,6 +62,7 @@ ContinuationOptions exact_options(double target) {
   o.ds = 0.02;
   o.ds_max = 0.1;
   o.newton.tolerance = 1e-13;
+  o.newton.noise_tolerance = 1e-13;  // exact maps: no noise floor
   o.locate_tolerance = 1e-12;
   return o;
 }
@@ -157,6 +158,8 @@ TEST(ContinuationHenon, FoldOfFixedPointsLocatedAndFollowed) {
   ASSERT_EQ(folds.size(), 1u) << branch_summary(br);
   const double exact = -(1.0 - kB) * (1.0 - kB) / 4.0;
   EXPECT_LT(std::abs(folds[0]->p - exact), 1e-8 * std::abs(exact)) << folds[0]->p;
+  std::printf("Henon fold: a = %.15f, exact %.15f, relative error %.1e\n", folds[0]->p, exact,
+              std::abs(folds[0]->p / exact - 1.0));
   EXPECT_NEAR(folds[0]->critical.value.real(), 1.0, 1e-6);
   EXPECT_NEAR(folds[0]->x[0], (1.0 - kB) / (-2.0 * exact), 1e-5);  // x = -(1-b)/(2a) at the fold
   EXPECT_TRUE(of_type(br, BifurcationType::kPeriodDoubling).empty());
@@ -179,6 +182,8 @@ TEST(ContinuationHenon, PeriodDoublingLocated) {
   ASSERT_EQ(pds.size(), 1u) << branch_summary(br);
   const double exact = 3.0 * (1.0 - kB) * (1.0 - kB) / 4.0;
   EXPECT_LT(std::abs(pds[0]->p - exact), 1e-8 * exact) << pds[0]->p;
+  std::printf("Henon period doubling: a = %.15f, exact %.15f, relative error %.1e\n", pds[0]->p, exact,
+              std::abs(pds[0]->p / exact - 1.0));
   EXPECT_NEAR(pds[0]->critical.value.real(), -1.0, 1e-8);
   EXPECT_NEAR(pds[0]->critical.value.imag(), 0.0, 1e-12);
   // the critical eigenvector: F_x v = -v at the located point
@@ -198,6 +203,8 @@ TEST(ContinuationDelayedLogistic, NeimarkSackerLocated) {
   const auto ns = of_type(br, BifurcationType::kNeimarkSacker);
   ASSERT_EQ(ns.size(), 1u) << branch_summary(br);
   EXPECT_LT(std::abs(ns[0]->p - 2.0), 1e-8 * 2.0) << ns[0]->p;
+  std::printf("delayed logistic Neimark-Sacker: r = %.15f, exact 2, relative error %.1e\n", ns[0]->p,
+              std::abs(ns[0]->p / 2.0 - 1.0));
   EXPECT_NEAR(ns[0]->critical.abs(), 1.0, 1e-8);
   EXPECT_NEAR(ns[0]->critical.angle(), M_PI / 3.0, 1e-7);  // lambda^2 - lambda + 1 = 0 at r = 2
   EXPECT_NEAR(ns[0]->x[0], 0.5, 1e-8);                     // x = 1 - 1/r
@@ -257,6 +264,8 @@ TEST(ContinuationHenon, PeriodTwoBranchFromDoublingAndItsDoubling) {
   }
   EXPECT_LT(std::abs(pd2[0]->p - 0.5 * (lo + hi)), 1e-8 * closed_form);
   EXPECT_LT(std::abs(0.5 * (lo + hi) - closed_form), 1e-10);
+  std::printf("Henon period-2 doubling: continuation a = %.15f, bisection %.15f, closed form %.15f\n", pd2[0]->p,
+              0.5 * (lo + hi), closed_form);
 }
 
 TEST(Continuation, TargetBoundsAndMaxPoints) {
@@ -279,6 +288,31 @@ TEST(Continuation, TargetBoundsAndMaxPoints) {
   // JSON round trip is exact
   const Branch back = branch_from_json(nlohmann::json::parse(branch_to_json(br).dump()));
   expect_same_branch(br, back);
+}
+
+TEST(Continuation, ClosedBranchEndsWhenBackAtItsStart) {
+  // x -> x - 2 (x^2 + p^2 - 1): the fixed points are the unit circle, multiplier 1 - 4x: folds at p = +-1
+  // (x = 0), period doublings at x = 1/2, p = +-sqrt(3)/2
+  FunctionMap F(
+      1, "p",
+      [](const Eigen::VectorXd& x, double p) { return Eigen::VectorXd::Constant(1, x[0] - 2.0 * (x[0] * x[0] + p * p - 1.0)); },
+      [](const Eigen::VectorXd& x, double) { return Eigen::MatrixXd::Constant(1, 1, 1.0 - 4.0 * x[0]); },
+      [](const Eigen::VectorXd&, double p) { return Eigen::VectorXd::Constant(1, -4.0 * p); });
+  ContinuationOptions o = exact_options(2.0);  // never reached
+  o.ds = 0.05;
+  o.ds_max = 0.2;
+  const Branch br = isol_to_branch(F, Eigen::VectorXd::Constant(1, 0.6), 0.8, o);
+  ASSERT_EQ(br.end, BranchEnd::kClosedLoop) << branch_summary(br);
+  const auto folds = of_type(br, BifurcationType::kFold);
+  const auto pds = of_type(br, BifurcationType::kPeriodDoubling);
+  ASSERT_EQ(folds.size(), 2u) << branch_summary(br);
+  ASSERT_EQ(pds.size(), 2u) << branch_summary(br);
+  EXPECT_NEAR(folds[0]->p, 1.0, 1e-10);
+  EXPECT_NEAR(folds[1]->p, -1.0, 1e-10);
+  EXPECT_NEAR(pds[0]->p, std::sqrt(0.75), 1e-10);
+  EXPECT_NEAR(pds[1]->p, -std::sqrt(0.75), 1e-10);
+  EXPECT_NEAR(pds[0]->x[0], 0.5, 1e-10);
+  EXPECT_LT(br.points.size(), 80u);
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -343,9 +377,9 @@ TEST(ContinuationCompass, PeriodTwoBranchStartsAtTheDoublingWithContinuousMultip
   ASSERT_EQ(pds.size(), 1u) << branch_summary(br1);
   std::unique_ptr<ParametricMap> F2 = cf.family.doubled();
   EXPECT_EQ(F2->iterates(), 2);
-  ContinuationOptions o = compass_options(0.082);
+  ContinuationOptions o = compass_options(0.09);
   o.ds = 0.005;
-  o.max_points = 40;
+  o.max_points = 60;
   const Branch br2 = pd_to_doubled_branch(*F2, *pds[0], o);
   ASSERT_EQ(br2.end, BranchEnd::kReachedTarget) << branch_summary(br2);
   const BranchPoint& p0 = br2.points.front();
@@ -353,19 +387,55 @@ TEST(ContinuationCompass, PeriodTwoBranchStartsAtTheDoublingWithContinuousMultip
   EXPECT_NEAR(p0.floquet.multipliers.front().value.real(), 1.0, 1e-6);
   EXPECT_LT(multiplier_distance(p0.floquet.multipliers, br2.points[1].floquet.multipliers), 0.05);
   EXPECT_LT(max_consecutive_multiplier_jump(br2, 0, 4), 0.1);
-  // the period-2 gait exists on the unstable side of the period-1 one and has two different steps
-  const BranchPoint& last = br2.points.back();
-  EXPECT_GT(last.p, pds[0]->p);
-  EXPECT_TRUE(last.floquet.stable);
-  EXPECT_EQ(last.events, "HH");
-  const ParametricEvaluation one_step = cf.family.evaluate(last.x, last.p, false);
+  // the period-2 gait exists on the unstable side of the period-1 one, has two different steps, and is
+  // stable up to its own period doubling (to period 4)
+  const auto pd2 = of_type(br2, BifurcationType::kPeriodDoubling);
+  ASSERT_EQ(pd2.size(), 1u) << branch_summary(br2);
+  EXPECT_GT(pd2[0]->p, pds[0]->p);
+  for (size_t i = 1; i < br2.points.size(); ++i) {
+    const BranchPoint& p = br2.points[i];
+    EXPECT_GT(p.p, pds[0]->p);
+    EXPECT_EQ(p.events, "HH");
+    EXPECT_EQ(p.floquet.stable, p.p < pd2[0]->p) << "point " << i << " at slope " << p.p;
+  }
+  const BranchPoint& mid = br2.points[pd2[0]->after_point];
+  const ParametricEvaluation one_step = cf.family.evaluate(mid.x, mid.p, false);
   ASSERT_TRUE(one_step.ok);
-  EXPECT_GT((one_step.value - last.x).norm(), 1e-3);
+  EXPECT_GT((one_step.value - mid.x).norm(), 1e-3);
+  // the doubling to period 4 against a bisection on the period-2 map's multiplier (find_fixed_point on
+  // the config with section.period = 2, warm-started)
+  Config c2 = compass(kCompassSlope0);
+  c2.set_value("section.period", 2.0);
+  std::unique_ptr<ReturnMap> map2 = make_return_map(c2);
+  Eigen::VectorXd x = mid.x;
+  auto g = [&](double slope) {
+    map2->set_parameter("ground.slope", slope);
+    const FixedPointResult r = find_fixed_point(*map2, x);
+    EXPECT_TRUE(r.converged) << r.reason;
+    x = r.x;
+    const FloquetResult f = floquet_multipliers(r.at.jacobian, map2->structural_zero_count(r.at));
+    double m = 1e300;
+    for (const Multiplier& z : f.multipliers)
+      if (std::abs(z.value.imag()) < 1e-12) m = std::min(m, z.value.real());
+    return m + 1.0;
+  };
+  double lo = mid.p, hi = br2.points[pd2[0]->after_point + 1].p;
+  ASSERT_GT(g(lo), 0.0);
+  ASSERT_LT(g(hi), 0.0);
+  while (hi - lo > 1e-11) {
+    const double m = 0.5 * (lo + hi);
+    (g(m) > 0 ? lo : hi) = m;
+  }
+  EXPECT_NEAR(pd2[0]->p, 0.5 * (lo + hi), 1e-7);
+  std::printf("compass gait period 2 -> 4: continuation %.12f, bisection %.12f (period 1 -> 2 at %.12f)\n",
+              pd2[0]->p, 0.5 * (lo + hi), pds[0]->p);
 }
 
 TEST(ContinuationCompass, InterruptedAndResumedEqualsUninterrupted) {
   CompassFamily cf;
   ContinuationOptions o = compass_options(0.09);
+  o.parameter_scale = 0.09 - kCompassSlope0;  // as the command line does
+  o.ds = 0.01;
   const Branch whole = isol_to_branch(cf.family, cf.x0, kCompassSlope0, o);
   ASSERT_EQ(whole.end, BranchEnd::kReachedTarget);
   ASSERT_GE(whole.points.size(), 6u);
@@ -407,6 +477,38 @@ TEST(ContinuationCompass, FallBoundaryIsALabelledEnd) {
   EXPECT_LT(last.p, 0.25);
   const CorrectedPoint beyond = correct_at_parameter(cf.family, last.x, last.p + 1e-3, NewtonOptions{});
   EXPECT_FALSE(beyond.ok);
+}
+
+TEST(ContinuationBiped3d, HipLockLostBeforeHeelStrikeIsLocated) {
+  // the controlled 3D gait (hip lock before each heel strike, events LL) on a smaller virtual slope: the
+  // lock stops happening before heel strike
+  std::unique_ptr<ReturnMap> map = make_return_map(Config::from_file(std::string(STRIDEMAP_DATA_DIR) + "/controlled_spline.yaml"));
+  const std::string key = "control.energy_feedback.virtual_slope";
+  ReturnMapFamily family(*map, key);
+  const FixedPointResult r = find_fixed_point(*map, map->initial_state());
+  ASSERT_TRUE(r.converged) << r.reason;
+  ContinuationOptions o;
+  o.target = -0.032;
+  o.parameter_scale = 0.052;
+  const Branch br = isol_to_branch(family, r.x, map->parameter(key), o);
+  ASSERT_EQ(br.end, BranchEnd::kReachedTarget) << branch_summary(br);
+  EXPECT_EQ(br.points.front().events, "LL");
+  EXPECT_EQ(br.points.back().events, "HH");
+  const auto changes = of_type(br, BifurcationType::kEventSequenceChanged);
+  ASSERT_EQ(changes.size(), 1u) << branch_summary(br);
+  const Bifurcation& e = *changes[0];
+  EXPECT_TRUE(e.located);
+  EXPECT_LT(e.accuracy, 1e-8 * std::abs(e.p));
+  // on either side of the located value: 1e-9 away (3.5e-8 relative), since closer than ~1e-10 the event
+  // sequence at fixed p depends on where within the Newton tolerance (1e-10) the corrector stops
+  const double h = std::max(10.0 * e.accuracy, 1e-9);
+  const CorrectedPoint above = correct_at_parameter(family, e.x, e.p + h, NewtonOptions{});
+  const CorrectedPoint below = correct_at_parameter(family, e.x, e.p - h, NewtonOptions{});
+  ASSERT_TRUE(above.ok && below.ok);
+  EXPECT_EQ(above.at.events, "LL");
+  EXPECT_NE(below.at.events, "LL");
+  std::printf("controlled biped3d: hip lock lost before heel strike at virtual slope %.12f (+- %.1e), %s\n", e.p,
+              e.accuracy, e.detail.c_str());
 }
 
 TEST(ContinuationCompass, KeysAreChecked) {

@@ -92,7 +92,23 @@ Scenario build_scenario(const Config& c) {
       throw ConfigError("model.l3: must equal model.l1 (" + std::to_string(p.l1) +
                         "): with unequal legs the relabelled walker does not stand on flat ground after heel strike");
     const Biped3dControl ctl = build_biped3d_control(c);
-    s.system = Biped3dSystem(Biped3d(p, slope), ctl, falls);
+    // Model mismatch (disturbance.plant.*): the plant is scaled, the controller keeps the model.* values.
+    Biped3dParams plant = p;
+    const std::vector<double> ms = c.optional_vector("disturbance.plant.mass_scale", 3).value_or(std::vector<double>{1, 1, 1});
+    const std::vector<double> ls = c.optional_vector("disturbance.plant.length_scale", 3).value_or(std::vector<double>{1, 1, 1});
+    if (ls[0] != ls[2])
+      throw ConfigError("disturbance.plant.length_scale: l1 and l3 must be scaled alike (heel strike on flat ground)");
+    plant.m1 *= ms[0];
+    plant.m2 *= ms[1];
+    plant.m3 *= ms[2];
+    plant.l1 *= ls[0];
+    plant.l2 *= ls[1];
+    plant.l3 *= ls[2];
+    Biped3dSystem sys(Biped3d(plant, slope), ctl, falls);
+    const bool mismatch = ms != std::vector<double>{1, 1, 1} || ls != std::vector<double>{1, 1, 1};
+    if (mismatch) sys.set_controller_model(Biped3d(p, slope));
+    if (auto lim = c.optional_vector("disturbance.torque.limit", 3)) sys.set_torque_limits(Eigen::Vector3d((*lim)[0], (*lim)[1], (*lim)[2]));
+    s.system = sys;
     initial(3, {0.0, -0.19, 0.38}, {-0.51, 0.86, -0.4});
     s.mode0.side = c.string("initial.side") == "left" ? -1 : 1;
     std::string d;
@@ -104,6 +120,10 @@ Scenario build_scenario(const Config& c) {
   } else {
     if (!c.string_list("control.terms").empty())
       throw ConfigError("control.terms: the control terms act on biped3d only (model.type is " + s.model_type + ")");
+    for (const char* key : {"disturbance.plant.mass_scale", "disturbance.plant.length_scale", "disturbance.torque.limit",
+                            "disturbance.torque.noise_sd", "disturbance.sensor.q_sd", "disturbance.sensor.qd_sd"})
+      if (c.has(key))
+        throw ConfigError(std::string(key) + ": acts on biped3d's controller only (model.type is " + s.model_type + ")");
     if (s.model_type == "compass_gait") {
       CompassGaitParams p;
       p.m = c.number("model.leg_mass");

@@ -41,6 +41,7 @@ const char* branch_end_name(BranchEnd e) {
     case BranchEnd::kSolverFailed: return "solver_failed";
     case BranchEnd::kParameterBound: return "parameter_bound";
     case BranchEnd::kInterrupted: return "interrupted";
+    case BranchEnd::kClosedLoop: return "closed_loop";
   }
   return "unknown";
 }
@@ -141,7 +142,7 @@ BifurcationType bifurcation_type(const std::string& s) {
 
 BranchEnd branch_end(const std::string& s) {
   for (BranchEnd e : {BranchEnd::kRunning, BranchEnd::kReachedTarget, BranchEnd::kMaxPoints, BranchEnd::kFallBoundary,
-                      BranchEnd::kSolverFailed, BranchEnd::kParameterBound, BranchEnd::kInterrupted})
+                      BranchEnd::kSolverFailed, BranchEnd::kParameterBound, BranchEnd::kInterrupted, BranchEnd::kClosedLoop})
     if (s == branch_end_name(e)) return e;
   throw std::runtime_error("unknown branch end '" + s + "'");
 }
@@ -153,6 +154,7 @@ Bifurcation bifurcation_from_json(const json& j) {
   b.p = num(j.at("p"));
   b.x = vec(j.at("x"));
   b.floquet = floquet_from_json(j.at("floquet"));
+  if (j.contains("floquet_after")) b.floquet_after = floquet_from_json(j.at("floquet_after"));
   b.critical = multiplier_from_json(j.at("critical"));
   b.accuracy = num(j.at("accuracy"));
   b.corrections = j.at("corrections").get<int>();
@@ -180,6 +182,7 @@ json bifurcation_to_json(const Bifurcation& b) {
   j["p"] = num(b.p);
   j["x"] = vec(b.x);
   j["floquet"] = floquet_to_json(b.floquet);
+  if (b.type == BifurcationType::kEventSequenceChanged) j["floquet_after"] = floquet_to_json(b.floquet_after);
   j["critical"] = multiplier_to_json(b.critical);
   j["accuracy"] = num(b.accuracy);
   j["corrections"] = b.corrections;
@@ -231,6 +234,12 @@ std::string branch_summary(const Branch& b) {
   o << "\n";
   // stable and unstable stretches, in branch order
   size_t i = 0;
+  if (!b.points.empty() && b.points.front().label == "pd_switch") {
+    std::snprintf(buf, sizeof buf, "  switch   point 0, %s = %.10g: the period-doubling point (multiplier +1 of F o F)\n",
+                  b.parameter.c_str(), b.points.front().p);
+    o << buf;
+    i = 1;
+  }
   while (i < b.points.size()) {
     size_t k = i;
     while (k + 1 < b.points.size() && b.points[k + 1].floquet.stable == b.points[i].floquet.stable) ++k;
@@ -242,9 +251,16 @@ std::string branch_summary(const Branch& b) {
   }
   if (b.bifurcations.empty()) o << "  no bifurcations detected\n";
   for (const Bifurcation& f : b.bifurcations) {
-    std::snprintf(buf, sizeof buf, "  %-22s %s = %.12g (+- %.1e)  multiplier %.6f%+.6fi  |%.6f|", bifurcation_name(f.type),
-                  b.parameter.c_str(), f.p, f.accuracy, f.critical.value.real(), f.critical.value.imag(),
-                  f.critical.abs());
+    std::snprintf(buf, sizeof buf, "  %-22s %s = %.12g (+- %.1e)", bifurcation_name(f.type), b.parameter.c_str(), f.p,
+                  f.accuracy);
+    o << buf;
+    if (f.type == BifurcationType::kEventSequenceChanged) {
+      std::snprintf(buf, sizeof buf, "  spectral radius %.6f -> %.6f", f.floquet.spectral_radius,
+                    f.floquet_after.spectral_radius);
+    } else {
+      std::snprintf(buf, sizeof buf, "  multiplier %.6f%+.6fi  |%.6f|", f.critical.value.real(),
+                    f.critical.value.imag(), f.critical.abs());
+    }
     o << buf;
     if (!f.detail.empty()) o << "  " << f.detail;
     if (!f.located) o << "  (not fully located)";

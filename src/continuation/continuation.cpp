@@ -18,38 +18,42 @@ std::string fmt(double v) {
   return buf;
 }
 
-Vec join(const Vec& x, double p) {
+// Continuation coordinates u = (x, p / sigma), sigma = ContinuationOptions::parameter_scale.
+Vec join(const Vec& x, double p, double sigma) {
   Vec u(x.size() + 1);
   u.head(x.size()) = x;
-  u[x.size()] = p;
+  u[x.size()] = p / sigma;
   return u;
 }
 
-// Newton on [G(u); c^T u - d] = 0, G(x, p) = F(x, p) - x, with the bordered Jacobian [G_x G_p; c^T].
-CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, const NewtonOptions& opt, Branch* stats) {
+// Newton on [G(x, p); c^T u - d] = 0, G(x, p) = F(x, p) - x, p = sigma u_n, with the bordered Jacobian
+// [G_x sigma G_p; c^T]. With a finite p_fixed, p is kept exactly at that value and (F_x - I) dx = -G is
+// solved instead (targets and bounds are hit bit for bit).
+CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, double sigma, const NewtonOptions& opt,
+                      Branch* stats, double p_fixed = std::numeric_limits<double>::quiet_NaN()) {
   const int n = F.dim();
+  const bool fixed = std::isfinite(p_fixed);
   CorrectedPoint r;
   if (stats) ++stats->corrections;
+  double g_prev = std::numeric_limits<double>::infinity();
   for (int it = 0;; ++it) {
-    ParametricEvaluation ev = F.evaluate(u.head(n), u[n], true);
+    const double p = fixed ? p_fixed : sigma * u[n];
+    ParametricEvaluation ev = F.evaluate(u.head(n), p, true);
     if (stats) ++stats->map_evaluations;
+    r.x = u.head(n);
+    r.p = p;
+    r.iterations = it;
     if (!ev.ok) {
       r.failure = ev.outcome;
       r.detail = ev.detail;
-      r.x = u.head(n);
-      r.p = u[n];
-      r.iterations = it;
       return r;
     }
-    Vec res(n + 1);
-    res.head(n) = ev.value - u.head(n);
-    res[n] = c.dot(u) - d;
-    const double g = res.head(n).cwiseAbs().maxCoeff();
-    if (g <= opt.tolerance && std::abs(res[n]) <= 1e-12 * (1.0 + std::abs(d))) {
+    const Vec G = ev.value - u.head(n);
+    const double constraint = fixed ? 0.0 : c.dot(u) - d;
+    const double g = G.cwiseAbs().maxCoeff();
+    const bool at_noise_floor = g <= opt.noise_tolerance && g > 0.5 * g_prev;
+    if ((g <= opt.tolerance || at_noise_floor) && std::abs(constraint) <= 1e-12 * (1.0 + std::abs(d))) {
       r.ok = true;
-      r.x = u.head(n);
-      r.p = u[n];
-      r.iterations = it;
       r.at = std::move(ev);
       return r;
     }
@@ -58,11 +62,19 @@ CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, const New
       r.detail = "no convergence in " + std::to_string(it) + " iterations (residual " + fmt(g) + ")";
       return r;
     }
-    Mat J(n + 1, n + 1);
-    J.topLeftCorner(n, n) = ev.F_x - Mat::Identity(n, n);
-    J.topRightCorner(n, 1) = ev.F_p;
-    J.row(n) = c.transpose();
-    const Vec du = J.fullPivLu().solve(-res);
+    g_prev = g;
+    Vec du = Vec::Zero(n + 1);
+    if (fixed) {
+      du.head(n) = (ev.F_x - Mat::Identity(n, n)).fullPivLu().solve(-G);
+    } else {
+      Mat J(n + 1, n + 1);
+      J.topLeftCorner(n, n) = ev.F_x - Mat::Identity(n, n);
+      J.topRightCorner(n, 1) = sigma * ev.F_p;
+      J.row(n) = c.transpose();
+      Vec res(n + 1);
+      res << G, constraint;
+      du = J.fullPivLu().solve(-res);
+    }
     if (!du.allFinite() || du.cwiseAbs().maxCoeff() > opt.max_correction) {
       r.failure = "newton";
       r.detail = "diverged (update " + fmt(du.cwiseAbs().maxCoeff()) + ")";
@@ -72,12 +84,13 @@ CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, const New
   }
 }
 
-// Unit tangent from [G_x G_p; t_prev^T] t = e_{n+1}: orthogonal to the residual's gradient, same sense.
-Vec bordered_tangent(const ParametricEvaluation& at, const Vec& t_prev) {
+// Unit tangent from [G_x sigma G_p; t_prev^T] t = e_{n+1}: orthogonal to the residual's gradient, same
+// sense as t_prev.
+Vec bordered_tangent(const ParametricEvaluation& at, const Vec& t_prev, double sigma) {
   const int n = static_cast<int>(at.F_x.rows());
   Mat J(n + 1, n + 1);
   J.topLeftCorner(n, n) = at.F_x - Mat::Identity(n, n);
-  J.topRightCorner(n, 1) = at.F_p;
+  J.topRightCorner(n, 1) = sigma * at.F_p;
   J.row(n) = t_prev.transpose();
   Vec rhs = Vec::Zero(n + 1);
   rhs[n] = 1.0;
@@ -85,12 +98,12 @@ Vec bordered_tangent(const ParametricEvaluation& at, const Vec& t_prev) {
   return t / t.norm();
 }
 
-// Unit null vector of [G_x G_p] (for a first point, where no previous tangent fixes the sense).
-Vec null_tangent(const ParametricEvaluation& at) {
+// Unit null vector of [G_x sigma G_p] (for a first point, where no previous tangent fixes the sense).
+Vec null_tangent(const ParametricEvaluation& at, double sigma) {
   const int n = static_cast<int>(at.F_x.rows());
   Mat J(n, n + 1);
   J.leftCols(n) = at.F_x - Mat::Identity(n, n);
-  J.col(n) = at.F_p;
+  J.col(n) = sigma * at.F_p;
   Eigen::JacobiSVD<Mat> svd(J, Eigen::ComputeFullV);
   Vec t = svd.matrixV().col(n);
   return t / t.norm();
@@ -142,14 +155,14 @@ struct Interval {
   double sb;
   Interval(ParametricMap& F_, const BranchPoint& a_, const BranchPoint& b_, const ContinuationOptions& o, Branch& st)
       : F(F_), a(a_), b(b_), opt(o), stats(st) {
-    ua = join(a.x, a.p);
-    ub = join(b.x, b.p);
+    ua = join(a.x, a.p, opt.parameter_scale);
+    ub = join(b.x, b.p, opt.parameter_scale);
     ta = a.tangent;
     sb = ta.dot(ub - ua);
   }
   CorrectedPoint at(double s) {
     const Vec guess = ua + (s / sb) * (ub - ua);
-    return newton(F, guess, ta, ta.dot(ua) + s, opt.newton, &stats);
+    return newton(F, guess, ta, ta.dot(ua) + s, opt.parameter_scale, opt.newton, &stats);
   }
   double p_tolerance(double p) const { return opt.locate_tolerance * std::max(std::abs(p), 1e-3); }
 };
@@ -263,8 +276,7 @@ void locate_test(Interval& iv, BifurcationType kind, Bifurcation& out, double* s
 // Bisection in s on "same event sequence as point a".
 void locate_event(Interval& iv, Bifurcation& out, double* s_found) {
   double lo = 0.0, hi = iv.sb, plo = iv.a.p, phi = iv.b.p;
-  BranchPoint before = iv.a;
-  std::string after_events = iv.b.events;
+  BranchPoint before = iv.a, after = iv.b;
   int used = 0;
   out.located = true;
   while (std::abs(phi - plo) > iv.p_tolerance(0.5 * (plo + phi)) && std::abs(hi - lo) > 1e-15 * std::abs(iv.sb)) {
@@ -288,16 +300,18 @@ void locate_event(Interval& iv, Bifurcation& out, double* s_found) {
     } else {
       hi = mid;
       phi = c.p;
-      after_events = c.at.events;
+      after = make_branch_point(c);
     }
   }
   out.type = BifurcationType::kEventSequenceChanged;
   out.p = 0.5 * (plo + phi);
   out.x = before.x;
   out.floquet = before.floquet;
+  out.floquet_after = after.floquet;
   out.accuracy = std::abs(phi - plo);
   out.corrections = used;
-  out.detail += "events " + iv.a.events + " -> " + after_events;
+  out.detail += "events " + iv.a.events + " -> " + after.events;
+  if (after.events != iv.b.events) out.detail += " (" + iv.b.events + " at the next point)";
   *s_found = 0.5 * (lo + hi);
 }
 
@@ -352,14 +366,20 @@ struct StepOutcome {
 
 StepOutcome step(ParametricMap& F, const BranchPoint& a, const ContinuationOptions& opt, Branch& br) {
   const int n = F.dim();
-  const Vec ua = join(a.x, a.p);
+  const double sigma = opt.parameter_scale;
+  const Vec ua = join(a.x, a.p, sigma);
   const Vec& ta = a.tangent;
-  Vec ep = Vec::Zero(n + 1);
-  ep[n] = 1.0;
+  const Vec none;
   double ds = a.ds_next;
   std::string failure, detail;
   bool map_failure = false;
   StepOutcome out;
+  // the point at a limit L (target or bound) on the segment from ua to u (whose parameter is p_u)
+  auto at_limit = [&](const Limit& lim, const Vec& u, double p_u) {
+    Vec guess = ua + ((lim.value - a.p) / (p_u - a.p)) * (u - ua);
+    guess[n] = lim.value / sigma;
+    return newton(F, guess, none, 0.0, sigma, opt.newton, &br, lim.value);
+  };
   while (true) {
     if (!(ds >= opt.ds_min)) {
       out.end = map_failure ? BranchEnd::kFallBoundary : BranchEnd::kSolverFailed;
@@ -369,27 +389,20 @@ StepOutcome step(ParametricMap& F, const BranchPoint& a, const ContinuationOptio
       return out;
     }
     const Vec pred = ua + ds * ta;
-    Limit lim = crossed_limit(a.p, pred[n], opt);
+    Limit lim = crossed_limit(a.p, sigma * pred[n], opt);
     CorrectedPoint c;
     if (lim.crossed) {
-      Vec guess = ua + ((lim.value - a.p) / (pred[n] - a.p)) * (pred - ua);
-      guess[n] = lim.value;
-      c = newton(F, guess, ep, lim.value, opt.newton, &br);
-      if (c.ok && (join(c.x, c.p) - guess).norm() > ds) {
+      c = at_limit(lim, pred, sigma * pred[n]);
+      if (c.ok && (join(c.x, c.p, sigma) - pred).norm() > 2.0 * ds) {
         c.ok = false;
         c.failure = "newton";
         c.detail = "the point at the limit is not near the predicted one";
       }
     } else {
-      c = newton(F, pred, ta, ta.dot(ua) + ds, opt.newton, &br);
+      c = newton(F, pred, ta, ta.dot(ua) + ds, sigma, opt.newton, &br);
       if (c.ok) {
         lim = crossed_limit(a.p, c.p, opt);  // the corrected point overshoots a limit: hit it exactly
-        if (lim.crossed) {
-          const Vec uc = join(c.x, c.p);
-          Vec guess = ua + ((lim.value - a.p) / (c.p - a.p)) * (uc - ua);
-          guess[n] = lim.value;
-          c = newton(F, guess, ep, lim.value, opt.newton, &br);
-        }
+        if (lim.crossed) c = at_limit(lim, join(c.x, c.p, sigma), c.p);
       }
     }
     if (!c.ok) {
@@ -399,7 +412,7 @@ StepOutcome step(ParametricMap& F, const BranchPoint& a, const ContinuationOptio
       ds *= opt.shrink;
       continue;
     }
-    const Vec tb = bordered_tangent(c.at, ta);
+    const Vec tb = bordered_tangent(c.at, ta, sigma);
     const double angle = std::acos(std::clamp(ta.dot(tb), -1.0, 1.0));
     if (!tb.allFinite() || (!lim.crossed && angle > opt.max_angle)) {
       failure = "newton";
@@ -421,13 +434,20 @@ StepOutcome step(ParametricMap& F, const BranchPoint& a, const ContinuationOptio
   }
 }
 
+// The last step passed the first point again, in the same sense: the branch is a closed curve.
+bool closes_loop(const Branch& br, double sigma) {
+  if (br.points.size() < 4) return false;
+  const BranchPoint &first = br.points.front(), &a = br.points[br.points.size() - 2], &b = br.points.back();
+  const Vec u0 = join(first.x, first.p, sigma), ua = join(a.x, a.p, sigma), ub = join(b.x, b.p, sigma);
+  const double step = (ub - ua).norm();
+  // the first point lies within the last step's reach, ahead of a and not ahead of b
+  return (ub - u0).norm() <= step && (u0 - ua).dot(ub - ua) > 0.0 && first.tangent.dot(b.tangent) > 0.0;
+}
+
 }  // namespace
 
 CorrectedPoint correct_at_parameter(ParametricMap& F, const Eigen::VectorXd& x, double p, const NewtonOptions& opt) {
-  const int n = F.dim();
-  Vec ep = Vec::Zero(n + 1);
-  ep[n] = 1.0;
-  return newton(F, join(x, p), ep, p, opt, nullptr);
+  return newton(F, join(x, p, 1.0), Vec(), 0.0, 1.0, opt, nullptr, p);
 }
 
 BranchPoint make_branch_point(const CorrectedPoint& c) {
@@ -449,9 +469,8 @@ Branch isol_to_branch(ParametricMap& F, const Eigen::VectorXd& x0, double p0, co
   br.coordinates = F.coordinate_names();
   br.iterates = F.iterates();
   const int n = F.dim();
-  Vec ep = Vec::Zero(n + 1);
-  ep[n] = 1.0;
-  const CorrectedPoint c = newton(F, join(x0, p0), ep, p0, opt.newton, &br);
+  const double sigma = opt.parameter_scale;
+  const CorrectedPoint c = newton(F, join(x0, p0, sigma), Vec(), 0.0, sigma, opt.newton, &br, p0);
   if (!c.ok) {
     br.end = c.failure == "newton" ? BranchEnd::kSolverFailed : BranchEnd::kFallBoundary;
     br.end_outcome = c.failure;
@@ -459,7 +478,7 @@ Branch isol_to_branch(ParametricMap& F, const Eigen::VectorXd& x0, double p0, co
     return br;
   }
   BranchPoint a = make_branch_point(c);
-  a.tangent = null_tangent(c.at);
+  a.tangent = null_tangent(c.at, sigma);
   int sense = opt.direction;
   if (sense == 0) sense = std::isfinite(opt.target) && opt.target < p0 ? -1 : 1;
   if (a.tangent[n] * sense < 0) a.tangent = -a.tangent;
@@ -502,6 +521,11 @@ Branch extend_branch(ParametricMap& F, Branch br, const ContinuationOptions& opt
     }
     detect(F, a, s.point, static_cast<int>(br.points.size()) - 1, opt, br);
     br.points.push_back(std::move(s.point));
+    if (s.end == BranchEnd::kRunning && closes_loop(br, opt.parameter_scale)) {
+      br.end = BranchEnd::kClosedLoop;
+      br.end_detail = "back at the first point after " + std::to_string(br.points.size()) + " points";
+      break;
+    }
     if (s.end != BranchEnd::kRunning) {
       br.end = s.end;
       br.end_detail = F.parameter_name() + " = " + fmt(br.points.back().p);

@@ -27,6 +27,38 @@ ImpactOutcome<6> Biped3dSystem::impact(const State& xm, const Mode& mode) const 
   return out;
 }
 
+void Biped3dSystem::apply_step_disturbance(const StepDisturbance& d) {
+  ground_height_ = d.ground_height;
+  if (d.slope_offset != 0.0) {
+    // the plant walks on the changed ground; the controller keeps its own (nominal) model and slope
+    if (!has_controller_model_) {
+      controller_model_ = model_;
+      has_controller_model_ = true;
+    }
+    model_ = Biped3d(model_.params(), model_.slope() + d.slope_offset);
+  }
+  if (d.controller_noise) {
+    noise_ = true;
+    noise_tau_ = d.torque_offset;
+    noise_q_ = d.q_offset;
+    noise_qd_ = d.qd_offset;
+  }
+  update_perturbed();
+}
+
+// Impulsive push: M (qd+ - qd-) = J^T P with J the pelvis-midpoint Jacobian (the plant's M and J).
+// With the hip locked the impulse problem keeps qd3 = 0: [M e3; e3^T 0] [dqd; L] = [J^T P; 0], whose
+// solution has dqd3 = 0 and the first two rows of M for dqd1, dqd2.
+Eigen::Vector3d Biped3dSystem::push_velocity_change(const State& x, const Mode& mode, const Eigen::Vector3d& P) const {
+  const Eigen::Vector3d q = x.head<3>();
+  const Eigen::Matrix3d M = model_.mass_matrix(q, mode.side);
+  const Eigen::Vector3d f = model_.point_jacobian(q, mode.side, 2).transpose() * P;
+  if (!mode.locked) return M.ldlt().solve(f);
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();
+  d.head<2>() = M.topLeftCorner<2, 2>().ldlt().solve(f.head<2>());
+  return d;
+}
+
 std::vector<std::string> Biped3dSystem::channel_names() {
   std::vector<std::string> n;
   for (const char* term : {"tau_dcp", "tau_g", "tau_ef", "tau_lock", "tau_roll", "tau"})

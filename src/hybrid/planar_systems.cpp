@@ -34,8 +34,7 @@ void CompassGaitSystem::channels(double, const State& x, const Mode&, double* ou
 
 ImpactOutcome<4> SimplestWalkerSystem::impact(const State& xm, const Mode& mode) const {
   ImpactOutcome<4> out;
-  State xp;
-  model_.impact<double>(xm, xp);
+  const State xp = reset<double>(xm, mode);  // Garcia's eq. (5), or its uneven-ground form
   out.x_plus = xp;
   out.mode_plus = Mode{mode.side, false, false};
   double P, lift;

@@ -28,7 +28,8 @@ TestFunctions test_functions(const FloquetResult& f);
 struct BranchPoint {
   double p = 0.0;
   Eigen::VectorXd x;
-  Eigen::VectorXd tangent;  // unit tangent (dx, dp) in the direction of continuation
+  Eigen::VectorXd tangent;  // unit tangent (dx, dp / sigma) in the direction of continuation (sigma:
+                            // ContinuationOptions::parameter_scale)
   double ds_next = 0.0;     // the arclength step the next point tries first
   int newton_iterations = 0;
   FloquetResult floquet;
@@ -48,7 +49,9 @@ struct Bifurcation {
   double p = 0.0;
   Eigen::VectorXd x;
   FloquetResult floquet;    // at the located point (event change: on the side of point after_point)
-  Multiplier critical;      // the multiplier on the unit circle (+1, -1, or the pair's Im > 0 member)
+  FloquetResult floquet_after;  // event change only: just across the change (the multipliers jump there)
+  Multiplier critical;      // the multiplier on the unit circle (+1, -1, or the pair's Im > 0 member);
+                            // event change: none (value 0, empty vector)
   double accuracy = 0.0;    // width in p of the final bracket
   int corrections = 0;      // corrected points spent locating it
   bool located = true;      // false: the bracketing solve stopped early (see detail)
@@ -64,6 +67,7 @@ enum class BranchEnd {
   kSolverFailed,     // the corrector failed down to the minimum step
   kParameterBound,   // stopped exactly at p_min or p_max (the key's documented range)
   kInterrupted,      // stopped by the caller (on_point returned false); can be resumed
+  kClosedLoop,       // the branch came back to its first point (an isola or a loop): every point is known
 };
 const char* branch_end_name(BranchEnd e);
 

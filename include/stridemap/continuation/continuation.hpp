@@ -14,7 +14,12 @@
 // evaluation a corrected point: Brent's method on the test function (fold, period doubling,
 // Neimark-Sacker), bisection on "same events as u_a" (event-sequence change). Intervals across an event
 // change or a change in the number of structural zeros are not searched by the test functions (the map
-// is not smooth there).
+// is not smooth there). A branch that comes back to its first point ends (closed loop).
+// Accuracy: Bifurcation::accuracy is the final bracket's width in p; the true error also contains the
+// corrector's: with noisy maps (walkers at integrator tolerance 1e-10) a test function or an event
+// sequence evaluated within ~1e-10 of the change depends on where inside the Newton tolerance the
+// corrector stopped (compass gait period doubling: bracket 1e-13, agreement with an independent
+// bisection 4e-11).
 //
 // Determinism: a point depends only on the previous point (x, p, tangent, ds_next), so a branch cut short
 // (max_points, interrupted) and extended later equals the uninterrupted branch bit for bit.
@@ -30,12 +35,17 @@ namespace stridemap {
 
 struct NewtonOptions {
   int max_iterations = 10;
-  double tolerance = 1e-10;   // converged when max |F(x, p) - x| is below this
-  double max_correction = 1.0; // a Newton update longer than this (inf-norm) is a divergence
+  double tolerance = 1e-10;        // converged when max |F(x, p) - x| is below this
+  double noise_tolerance = 1e-8;   // ... or below this when an iteration no longer halves it: the map's
+                                   // noise floor (integrator tolerances times the map's sensitivity;
+                                   // high-period unstable orbits amplify it)
+  double max_correction = 1.0;     // a Newton update longer than this (inf-norm) is a divergence
 };
 
 struct ContinuationOptions {
-  double ds = 1e-2;            // first arclength step (Euclidean norm in (x, p))
+  double parameter_scale = 1.0;  // sigma: arclength and tangents are measured in (x, p / sigma); a sigma
+                                 // of the size of the parameter range makes steps comparable across keys
+  double ds = 1e-2;            // first arclength step (Euclidean norm in (x, p / sigma))
   double ds_min = 1e-8;        // below this the branch ends (solver failed or fall boundary)
   double ds_max = 1e-1;        // largest step
   double grow = 1.5;           // step factor after a correction in <= easy_iterations iterations

@@ -7,9 +7,16 @@
 //     (M - M*) qdd = tau_g + tau_ef3 + tau_roll + C* qd - C qd - g + J^T lambda,
 // solved together with qdd3 = 0 and lambda when the hip is locked (Eqs. 19-21). Solving the coupled
 // system is what "no lagged qdd" means: tau_dcp is recomputed from the same qdd for the record.
+//
+// Plant and controller can differ (config `disturbance`, robustness/): a controller model (model
+// mismatch: the controller's M, C, g and energies come from nominal masses and lengths while the plant
+// is model()), actuator torque limits, and per-step controller noise (hybrid/disturbance.hpp). Any of
+// these switches rhs() to rhs_perturbed(), a separate path, so that the nominal field is unchanged
+// bit for bit and costs one predictable branch.
 #pragma once
 
 #include <Eigen/Dense>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -19,6 +26,7 @@
 #include "stridemap/control/energy_feedback.hpp"
 #include "stridemap/control/gravity_reconstruction.hpp"
 #include "stridemap/control/spline_roll.hpp"
+#include "stridemap/hybrid/disturbance.hpp"
 #include "stridemap/hybrid/events.hpp"
 #include "stridemap/hybrid/fall_limits.hpp"
 #include "stridemap/model/biped3d.hpp"
@@ -76,9 +84,37 @@ class Biped3dSystem {
   static std::vector<std::string> coordinate_names() { return {"q1", "q2", "q3", "qd1", "qd2", "qd3"}; }
   bool time_dependent() const { return control_.spline_roll; }
 
+  // Plant/controller differences (see the header comment). The controller model must have the
+  // plant's structure (same equations); torque limits apply to the total commanded torque of each
+  // joint (roll, ankle pitch, hip); infinity: no limit.
+  void set_controller_model(const Biped3d& m) {
+    controller_model_ = m;
+    has_controller_model_ = true;
+    update_perturbed();
+  }
+  void set_torque_limits(const Eigen::Vector3d& limits) {
+    torque_limit_ = limits;
+    saturate_ = limits.minCoeff() < std::numeric_limits<double>::infinity();
+    update_perturbed();
+  }
+  const Biped3d& controller_model() const { return has_controller_model_ ? controller_model_ : model_; }
+  const Eigen::Vector3d& torque_limits() const { return torque_limit_; }
+  bool perturbed() const { return perturbed_; }
+  // Per-step disturbance: landing height, slope (the controller keeps the nominal one), noise.
+  void apply_step_disturbance(const StepDisturbance& d);
+  double ground_height() const { return ground_height_; }
+  // Velocity jump of a push P [N s] on the pelvis midpoint (hybrid/disturbance.hpp).
+  Eigen::Vector3d push_velocity_change(const State& x, const Mode& mode, const Eigen::Vector3d& P) const;
+  // This step's ground frame from the previous one's (hybrid/disturbance.hpp): stance pitch only.
+  static void rotate_frame(State& x, double angle) { x[1] -= angle; }
+
   // Closed-loop vector field. `torques`, if given, receives every term (double only).
   template <class T>
   void rhs(double t, const StateT<T>& x, const Mode& mode, StateT<T>& xd, Biped3dTorques* torques = nullptr) const {
+    if (perturbed_) {
+      rhs_perturbed(t, x, mode, xd, torques);
+      return;
+    }
     const int s = mode.side;
     const Vec3T<T> q = x.template head<3>(), qd = x.template tail<3>();
     const Mat3T<T> M = model_.mass_matrix(q, s);
@@ -122,12 +158,105 @@ class Biped3dSystem {
     }
   }
 
+  // The field with the controller's own model, measured state (q + q_offset, qd + qd_offset), torque
+  // noise and saturation. The commanded torque is tau_cmd = M* qdd + b (Eq. 7 with the controller's
+  // M* and C*, b = C* qd + tau_g + tau_ef + tau_roll + noise); the plant applies tau_i = tau_cmd_i on
+  // free joints and +-limit_i on saturated ones: M qdd + C qd + g = tau (+ e3 lambda when locked).
+  // Saturated joints are found by an active-set loop (the worst violation added per pass). With the
+  // hip locked, the hip torque is the lock's constraint force and is not limited. Records (torques)
+  // show the commanded terms.
+  template <class T>
+  void rhs_perturbed(double t, const StateT<T>& x, const Mode& mode, StateT<T>& xd, Biped3dTorques* torques) const {
+    const int s = mode.side;
+    const Vec3T<T> q = x.template head<3>(), qd = x.template tail<3>();
+    const Mat3T<T> M = model_.mass_matrix(q, s);
+    const Vec3T<T> h = model_.coriolis(q, qd, s) * qd + model_.gravity(q, s);
+    const Biped3d& cm = controller_model();
+    Vec3T<T> qm = q, qdm = qd;
+    if (noise_)
+      for (int i = 0; i < 3; ++i) {
+        qm[i] += noise_q_[i];
+        qdm[i] += noise_qd_[i];
+      }
+    Vec3T<T> tau_g = Vec3T<T>::Zero(), tau_ef = Vec3T<T>::Zero(), tau_roll = Vec3T<T>::Zero();
+    T den = T(0.0);
+    if (control_.gravity) tau_g = gravity_reconstruction_torque(cm, qm, s);
+    if (control_.energy_feedback) tau_ef = energy_feedback_torque(cm, control_.ef, qm, qdm, &den);
+    if (control_.spline_roll) tau_roll[0] += spline_roll_torque(control_.spline, t, s, qm[0], qdm[0]);
+    if (control_.empirical_roll) tau_roll[0] += empirical_roll_torque(cm, control_.emp, s, qm, qdm);
+    Vec3T<T> b = tau_g + tau_ef + tau_roll, cstar = Vec3T<T>::Zero();
+    if (noise_)
+      for (int i = 0; i < 3; ++i) b[i] += noise_tau_[i];
+    Mat3T<T> Ms = Mat3T<T>::Zero();
+    if (control_.decoupling) {
+      const Mat3T<T> Mc = cm.mass_matrix(qm, s);
+      cstar = decoupling_velocity_torque(cm.coriolis(qm, qdm, s), qdm);
+      b += cstar;
+      Ms(1, 0) = Mc(1, 0);
+      Ms(2, 0) = Mc(2, 0);
+    }
+    bool sat[3] = {false, false, false};
+    double sat_value[3] = {0.0, 0.0, 0.0};
+    const int actuated = mode.locked ? 2 : 3;
+    Vec3T<T> qdd;
+    T lambda = T(0.0);
+    for (int pass = 0; pass < 4; ++pass) {
+      Mat3T<T> A = M;
+      Vec3T<T> r = -h;
+      for (int i = 0; i < 3; ++i) {
+        if (sat[i]) {
+          r[i] += sat_value[i];
+        } else {
+          for (int j = 0; j < 3; ++j) A(i, j) -= Ms(i, j);
+          r[i] += b[i];
+        }
+      }
+      if (mode.locked) {  // qdd3 = 0; rows 1-2 give qdd1, qdd2; row 3 the lock's multiplier (Eq. 21)
+        const T det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+        qdd[0] = (r[0] * A(1, 1) - A(0, 1) * r[1]) / det;
+        qdd[1] = (A(0, 0) * r[1] - A(1, 0) * r[0]) / det;
+        qdd[2] = T(0.0);
+        lambda = A(2, 0) * qdd[0] + A(2, 1) * qdd[1] - r[2];
+      } else {
+        qdd = A.inverse() * r;
+      }
+      if (!saturate_) break;
+      int worst = -1;
+      double excess = 0.0, worst_tau = 0.0;
+      for (int i = 0; i < actuated; ++i) {
+        if (sat[i]) continue;
+        const double tau = scalar_value(T(Ms(i, 0) * qdd[0] + b[i]));  // M* has only roll-column entries
+        const double e = std::abs(tau) - torque_limit_[i];
+        if (e > excess) {
+          excess = e;
+          worst = i;
+          worst_tau = tau;
+        }
+      }
+      if (worst < 0) break;
+      sat[worst] = true;
+      sat_value[worst] = worst_tau > 0.0 ? torque_limit_[worst] : -torque_limit_[worst];
+    }
+    xd.template head<3>() = qd;
+    xd.template tail<3>() = qdd;
+    if constexpr (std::is_same_v<T, double>) {
+      if (torques) {
+        torques->g = tau_g;
+        torques->ef = tau_ef;
+        torques->roll = tau_roll;
+        torques->ef_denominator = den;
+        torques->lock = Eigen::Vector3d(0.0, 0.0, lambda);
+        torques->dcp = Ms * qdd + cstar;
+      }
+    }
+  }
+
   // Event functions (hybrid/events.hpp); inactive ones are the constant 1.
   template <class T>
   T guard(int root, const StateT<T>& x, const Mode& mode) const {
     const Vec3T<T> q = x.template head<3>();
     switch (root) {
-      case kHeelStrike: return mode.armed ? model_.toe_height(q, mode.side) : T(1.0);
+      case kHeelStrike: return mode.armed ? model_.toe_height(q, mode.side) - ground_height_ : T(1.0);
       case kLegsPass: return mode.armed ? T(1.0) : model_.toe_forward(q, mode.side);
       case kHipLock: return (control_.hip_lock && mode.armed && !mode.locked) ? x[5] : T(1.0);
       case kHipLow: {
@@ -147,7 +276,7 @@ class Biped3dSystem {
     const double S1 = std::sin(x[0]), C1 = std::cos(x[0]), C2 = std::cos(x[1]);
     const double S23 = std::sin(x[1] + x[2]), C23 = std::cos(x[1] + x[2]), S2 = std::sin(x[1]);
     const double zr = p.l1 * C2 - p.l3 * C23, yr = mode.side * p.l2;
-    g[kHeelStrike] = mode.armed ? -S1 * yr + C1 * zr : 1.0;
+    g[kHeelStrike] = mode.armed ? -S1 * yr + C1 * zr - ground_height_ : 1.0;
     g[kLegsPass] = mode.armed ? 1.0 : p.l1 * S2 - p.l3 * S23;
     g[kHipLock] = (control_.hip_lock && mode.armed && !mode.locked) ? x[5] : 1.0;
     g[kHipLow] = C1 * p.l1 * C2 - falls_.min_hip_height;
@@ -186,9 +315,29 @@ class Biped3dSystem {
   double hip_height(const State& x) const { return model_.hip_height(x.head<3>()); }
 
  private:
+  template <class T>
+  static double scalar_value(const T& v) {
+    if constexpr (std::is_same_v<T, double>) {
+      return v;
+    } else {
+      return v.a;
+    }
+  }
+  void update_perturbed() { perturbed_ = has_controller_model_ || saturate_ || noise_; }
+
   Biped3d model_;
   Biped3dControl control_;
   FallLimits falls_;
+  // plant/controller differences (all off by default: rhs() takes the nominal path)
+  bool perturbed_ = false;
+  bool has_controller_model_ = false;
+  Biped3d controller_model_;
+  bool saturate_ = false;
+  Eigen::Vector3d torque_limit_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  bool noise_ = false;
+  Eigen::Vector3d noise_tau_ = Eigen::Vector3d::Zero(), noise_q_ = Eigen::Vector3d::Zero(),
+                  noise_qd_ = Eigen::Vector3d::Zero();
+  double ground_height_ = 0.0;  // landing height of this step's heel strike (hybrid/disturbance.hpp)
 };
 
 }  // namespace stridemap

@@ -3,10 +3,12 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "stridemap/hybrid/biped3d_system.hpp"
+#include "stridemap/hybrid/disturbance.hpp"
 #include "stridemap/hybrid/events.hpp"
 #include "stridemap/hybrid/fall_limits.hpp"
 #include "stridemap/model/compass_gait.hpp"
@@ -34,6 +36,21 @@ class CompassGaitSystem {
   static std::vector<std::string> coordinate_names() { return {"q_stance", "q_hip", "qd_stance", "qd_hip"}; }
   bool time_dependent() const { return false; }
 
+  // Per-step disturbance (hybrid/disturbance.hpp): landing height and slope; no controller.
+  void apply_step_disturbance(const StepDisturbance& d) {
+    ground_height_ = d.ground_height;
+    if (d.slope_offset != 0.0) model_ = CompassGait(model_.params(), model_.slope() + d.slope_offset);
+  }
+  double ground_height() const { return ground_height_; }
+  // Velocity jump of a push P [N s] on the hip (x, z components of P): M (qd+ - qd-) = J_hip^T P.
+  Eigen::Vector2d push_velocity_change(const State& x, const Mode&, const Eigen::Vector3d& P) const {
+    const Eigen::Vector2d q = x.head<2>();
+    const Eigen::Matrix2d Jh = model_.kinematics<double>(q).Jh;
+    return model_.mass_matrix<double>(q).ldlt().solve(Jh.transpose() * Eigen::Vector2d(P[0], P[2]));
+  }
+  // Angles from the vertical are unchanged: the stance pitch from the new ground normal moves.
+  static void rotate_frame(State& x, double angle) { x[0] -= angle; }
+
   template <class T>
   void rhs(double, const StateT<T>& x, const Mode&, StateT<T>& xd) const {
     const Vec2T<T> q = x.template head<2>(), qd = x.template tail<2>();
@@ -48,7 +65,11 @@ class CompassGaitSystem {
     using std::sin;
     const double l = model_.params().leg_length();
     switch (root) {
-      case Biped3dSystem::kHeelStrike: return mode.armed ? l * (cos(x[0]) - cos(x[0] + x[1])) : T(1.0);
+      // toe height l (cos q0 - cos(q0 + q1)), written as a product: the difference of cosines cancels
+      // to exactly 0 near q0 = 0, q1 = 0 (legs passing under a vertical stance leg, e.g. after a push),
+      // and CVODES stops with "root found at and very near t" on a function that is 0 on an interval.
+      case Biped3dSystem::kHeelStrike:
+        return mode.armed ? 2.0 * l * sin(x[0] + 0.5 * x[1]) * sin(0.5 * x[1]) - ground_height_ : T(1.0);
       case Biped3dSystem::kLegsPass: return mode.armed ? T(1.0) : l * (sin(x[0]) - sin(x[0] + x[1]));
       case Biped3dSystem::kHipLow: return l * cos(x[0]) - falls_.min_hip_height;
       default: return T(1.0);
@@ -73,6 +94,7 @@ class CompassGaitSystem {
  private:
   CompassGait model_;
   FallLimits falls_;
+  double ground_height_ = 0.0;  // landing height of this step's heel strike [m]
 };
 
 class SimplestWalkerSystem {
@@ -95,6 +117,20 @@ class SimplestWalkerSystem {
   static std::vector<std::string> coordinate_names() { return {"theta", "phi", "theta_dot", "phi_dot"}; }
   bool time_dependent() const { return false; }
 
+  // Per-step disturbance (hybrid/disturbance.hpp): landing height [leg lengths] and slope.
+  void apply_step_disturbance(const StepDisturbance& d) {
+    ground_height_ = d.ground_height;
+    if (d.slope_offset != 0.0) model_ = SimplestWalker(model_.slope() + d.slope_offset);
+  }
+  double ground_height() const { return ground_height_; }
+  // The point-mass walker has no push model here (the massless swing leg's response to a hip impulse
+  // is a limit the model does not define); the config layer rejects pushes for it.
+  Eigen::Vector2d push_velocity_change(const State&, const Mode&, const Eigen::Vector3d&) const {
+    throw std::logic_error("simplest_walker: pushes are not modelled");
+  }
+  // theta - slope is the stance angle from the vertical: unchanged by a new slope.
+  static void rotate_frame(State& x, double angle) { x[0] += angle; }
+
   template <class T>
   void rhs(double, const StateT<T>& x, const Mode&, StateT<T>& xd) const {
     xd.template head<2>() = x.template tail<2>();
@@ -105,8 +141,12 @@ class SimplestWalkerSystem {
     using std::cos;
     switch (root) {
       // 2 theta - phi has the sign of the toe height once the legs have passed (phi < 0):
-      // h = 2 sin((2 theta - phi) / 2) |sin(phi / 2)|; touchdown is its downward zero.
-      case Biped3dSystem::kHeelStrike: return mode.armed ? 2.0 * x[0] - x[1] : T(1.0);
+      // h = 2 sin((2 theta - phi) / 2) |sin(phi / 2)|; touchdown is its downward zero. On uneven
+      // ground the toe height itself, cos(theta) - cos(theta - phi), minus the landing height.
+      case Biped3dSystem::kHeelStrike:
+        if (!mode.armed) return T(1.0);
+        if (ground_height_ == 0.0) return 2.0 * x[0] - x[1];
+        return cos(x[0]) - cos(x[0] - x[1]) - ground_height_;
       // legs pass when the swing toe moves ahead: phi crosses zero downward
       case Biped3dSystem::kLegsPass: return mode.armed ? T(1.0) : -x[1];
       case Biped3dSystem::kHipLow: return cos(x[0]) - falls_.min_hip_height;
@@ -117,10 +157,22 @@ class SimplestWalkerSystem {
   void guards(const State& x, const Mode& mode, double* g) const {
     for (int i = 0; i < kRoots; ++i) g[i] = guard<double>(i, x, mode);
   }
+  // Garcia's eq. (5) uses phi = 2 theta at heel strike; on uneven ground the inter-leg angle phi-
+  // takes its place (the impulsive dynamics see only the legs' relative angle):
+  // theta+ = theta- - phi-, phi+ = -phi-, theta'+ = cos(phi-) theta'-, phi'+ = cos(phi-)(1 - cos(phi-)) theta'-.
   template <class T>
   StateT<T> reset(const StateT<T>& xm, const Mode&) const {
     StateT<T> xp;
-    model_.impact<T>(xm, xp);
+    if (ground_height_ == 0.0) {
+      model_.impact<T>(xm, xp);
+    } else {
+      using std::cos;
+      const T c = cos(xm[1]);
+      xp[0] = xm[0] - xm[1];
+      xp[1] = -xm[1];
+      xp[2] = c * xm[2];
+      xp[3] = c * (1.0 - c) * xm[2];
+    }
     return xp;
   }
   ImpactOutcome<N> impact(const State& xm, const Mode& mode) const;
@@ -132,6 +184,7 @@ class SimplestWalkerSystem {
  private:
   SimplestWalker model_;
   FallLimits falls_;
+  double ground_height_ = 0.0;  // landing height of this step's heel strike [leg lengths]
 };
 
 }  // namespace stridemap

@@ -13,6 +13,11 @@
 //
 // The system is a template parameter: no virtual call per right-hand side; state vectors are
 // fixed-size; nothing is allocated per step unless a recorder is attached.
+//
+// A step can be disturbed (hybrid/disturbance.hpp): the system is changed for that step only (landing
+// height, slope, controller noise) and restored afterwards; a push stops the integration at its time,
+// changes the rates and restarts. Without a disturbance (nullptr or a default StepDisturbance) the
+// step is exactly the undisturbed one. Jacobians of pushed steps are not provided.
 #pragma once
 
 #include <ceres/jet.h>
@@ -20,10 +25,12 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "stridemap/hybrid/cvodes_integrator.hpp"
+#include "stridemap/hybrid/disturbance.hpp"
 #include "stridemap/hybrid/events.hpp"
 
 namespace stridemap {
@@ -54,6 +61,7 @@ template <int N> struct StepResult {
   bool has_jacobian = false;
   Eigen::Matrix<double, N, N> jacobian;  // d x_plus / d x_start (exact: sensitivities + saltation)
   int events = 0;                        // number of events handled (arming, lock, heel strike)
+  bool push_applied = false;             // a push of the step's disturbance happened before heel strike
 };
 
 template <class System>
@@ -77,13 +85,18 @@ class HybridSimulator {
   System& system() { return sys_; }
   const IntegratorOptions& options() const { return opt_; }
 
-  // One step from the post-impact state x0 (step time 0) to the next post-impact state.
+  // One step from the post-impact state x0 (step time 0) to the next post-impact state, optionally
+  // disturbed (x0 is then in the previous step's ground frame, see hybrid/disturbance.hpp).
   StepResult<N> step(const State& x0, const Mode& m0, bool with_jacobian = false,
-                     TrajectoryRecorder* rec = nullptr) {
+                     TrajectoryRecorder* rec = nullptr, const StepDisturbance* dist = nullptr) {
     StepResult<N> res;
     res.x_start = x0;
     res.mode_start = m0;
     const bool sens = with_jacobian;
+    SystemRestore restore(*this);
+    if (dist && dist->changes_system()) restore.change(*dist);
+    bool push_pending = dist && dist->push;
+    if (push_pending && sens) throw std::logic_error("HybridSimulator: no Jacobian for a pushed step");
     if (sens || !integ_) {
       // sensitivities (and the Adams/BDF methods) come from CVODES; with ERK it is created on demand
       if (!cvodes_) {
@@ -100,11 +113,17 @@ class HybridSimulator {
     first_segment_ = true;
     Jacobian Phi = Jacobian::Identity();
     State x = x0;
+    if (dist && dist->frame_rotation != 0.0) System::rotate_frame(x, dist->frame_rotation);
     mode_ = m0;
     mode_.armed = false;
     mode_.locked = false;
     double t = 0.0;
     const double t_max = sys_.falls().max_step_time;
+    if (push_pending && dist->push_time <= 0.0) {
+      apply_push(x, dist->push_impulse);
+      push_pending = false;
+      res.push_applied = true;
+    }
     if (rec) start_recording(*rec);
     bool restart = true;
     double next_sample = 0.0;
@@ -119,7 +138,8 @@ class HybridSimulator {
         record(*rec, t, x);
         next_sample = t + rec->dt;
       }
-      const double tout = rec ? std::min(next_sample, t_max) : t_max;
+      double tout = rec ? std::min(next_sample, t_max) : t_max;
+      if (push_pending && dist->push_time < tout) tout = dist->push_time;
       double tr;
       const auto status = integ->advance(tout, tr, x.data());
       if (status == ModeIntegrator::Status::kError)
@@ -127,6 +147,14 @@ class HybridSimulator {
       if (!x.allFinite()) return fail(res, Outcome::kNonFinite, "state is not finite", tr, x);
       t = tr;
       if (status == ModeIntegrator::Status::kReachedTime) {
+        if (push_pending && t >= dist->push_time) {  // the push: new rates, a new mode segment
+          if (rec) record(*rec, t, x);
+          apply_push(x, dist->push_impulse);
+          push_pending = false;
+          res.push_applied = true;
+          restart = true;
+          continue;
+        }
         if (t >= t_max * (1.0 - 1e-14))
           return fail(res, Outcome::kNoHeelStrike, "no heel strike within falls.max_step_time", t, x);
         continue;  // a sampling time
@@ -224,6 +252,24 @@ class HybridSimulator {
   }
 
  private:
+  // Keeps a copy of the system while a step disturbance changes it; restores it on every return.
+  struct SystemRestore {
+    HybridSimulator& sim;
+    bool changed = false;
+    explicit SystemRestore(HybridSimulator& s) : sim(s) {}
+    void change(const StepDisturbance& d) {
+      sim.saved_sys_ = sim.sys_;
+      changed = true;
+      sim.sys_.apply_step_disturbance(d);
+    }
+    ~SystemRestore() {
+      if (changed) sim.sys_ = sim.saved_sys_;
+    }
+  };
+  void apply_push(State& x, const Eigen::Vector3d& P) const {
+    x.template tail<N / 2>() += sys_.push_velocity_change(x, mode_, P);
+  }
+
   // The step ends at heel strike, so its final time is the event time itself: the state just after
   // impact is Delta(x(tau(x0))) and d/dx0 = D_Delta (I - f- grad_h^T / (grad_h . f-)) Phi. (The
   // saltation matrix proper, with f+, belongs to events after which the flow goes on.)
@@ -301,6 +347,7 @@ class HybridSimulator {
   }
 
   System sys_;
+  System saved_sys_;  // the undisturbed system while a step disturbance changes sys_
   IntegratorOptions opt_;
   int dirs_[System::kRoots];
   Mode mode_;

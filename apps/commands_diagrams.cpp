@@ -1,0 +1,113 @@
+// `stridemap orbit-diagram` and `stridemap stability-map` (issue 4 sections 3-4).
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "cli_common.hpp"
+#include "stridemap/diagrams/diagrams.hpp"
+
+namespace stridemap::cli {
+
+namespace {
+Progress terminal_progress(const char* what) {
+  if (!isatty(fileno(stderr))) return {};
+  return [what](int done, int total) {
+    std::fprintf(stderr, "\r%s: %d/%d", what, done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+}
+
+void plot(const std::string& script, const std::string& dir) {
+  const std::string cmd = "/usr/bin/python3 " + std::string(STRIDEMAP_ANALYSIS_DIR) + "/" + script + " " + dir;
+  if (std::system(cmd.c_str()) != 0) std::cerr << "stridemap: plotting failed: " << cmd << "\n";
+}
+}  // namespace
+
+int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, const std::string& out_dir,
+                      bool want_plot) {
+  const Config c = load_config(o);
+  if (want_plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
+  const auto cols = orbit_diagram(c, opt, terminal_progress("orbit diagram"));
+  std::ostringstream csv;
+  csv.precision(12);
+  csv << "parameter,index,step_time,step_length,outcome\n";
+  json j = json::array();
+  for (const auto& col : cols) {
+    for (size_t k = 0; k < col.step_time.size(); ++k)
+      csv << col.parameter << "," << k << "," << col.step_time[k] << "," << col.step_length[k] << "," << col.outcome
+          << "\n";
+    if (col.fell) csv << col.parameter << ",0,nan,nan," << col.outcome << "\n";
+    j.push_back({{"parameter", col.parameter}, {"outcome", col.outcome}, {"period", col.period}});
+  }
+  json report = {{"param", opt.key}, {"columns", j}};
+  if (!out_dir.empty()) {
+    ensure_directory(out_dir);
+    write_file_atomic(out_dir + "/orbit.csv", csv.str());
+    write_file_atomic(out_dir + "/orbit.json", report.dump(2) + "\n");
+    if (want_plot) plot("plot_orbit_diagram.py", out_dir);
+  }
+  if (o.json) {
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::cout << "orbit diagram over " << opt.key << " (" << opt.n << " values, " << opt.transient << " transient, "
+              << opt.record << " recorded map evaluations each)\n";
+    for (const auto& col : cols)
+      std::printf("  %-.8g  %s\n", col.parameter,
+                  col.fell ? ("falls: " + col.outcome).c_str()
+                           : (col.period < 0 ? std::string("no period <= record/2 (chaotic or slow)")
+                                             : "period " + std::to_string(col.period))
+                                 .c_str());
+  }
+  return 0;
+}
+
+int run_stability_map(const CommonOptions& o, const std::string& xs, const std::string& ys, int threads,
+                      const std::string& out_dir, bool want_plot) {
+  const Config c = load_config(o);
+  const GridAxis ax = parse_grid_axis("--x", xs), ay = parse_grid_axis("--y", ys);
+  if (want_plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
+  if (threads <= 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  const auto cells = stability_map(c, ax, ay, threads, terminal_progress("stability map"));
+  std::ostringstream csv;
+  csv.precision(12);
+  csv << ax.key << "," << ay.key << ",outcome,spectral_radius,period\n";
+  json arr = json::array();
+  for (const auto& cell : cells) {
+    csv << cell.x << "," << cell.y << "," << cell.outcome << "," << cell.spectral_radius << "," << cell.period << "\n";
+    arr.push_back({{"x", cell.x}, {"y", cell.y}, {"outcome", cell.outcome}, {"spectral_radius", cell.spectral_radius},
+                   {"period", cell.period}, {"detail", cell.detail}});
+  }
+  json report = {{"x", ax.key}, {"y", ay.key}, {"nx", ax.n}, {"ny", ay.n}, {"cells", arr}};
+  if (!out_dir.empty()) {
+    ensure_directory(out_dir);
+    write_file_atomic(out_dir + "/stability_map.csv", csv.str());
+    write_file_atomic(out_dir + "/stability_map.json", report.dump(2) + "\n");
+    if (want_plot) plot("plot_stability_map.py", out_dir);
+  }
+  if (o.json) {
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::map<std::string, int> count;
+    for (const auto& cell : cells) ++count[cell.outcome];
+    std::cout << "stability map " << ax.key << " x " << ay.key << " (" << ax.n << " x " << ay.n << ", " << threads
+              << " threads):";
+    for (const auto& [k, v] : count) std::cout << " " << k << " " << v;
+    std::cout << "\n";
+    for (int jy = ay.n - 1; jy >= 0; --jy) {
+      std::printf("  %10.5g |", ay.value(jy));
+      for (int ix = 0; ix < ax.n; ++ix) {
+        const std::string& oc = cells[size_t(jy) * ax.n + ix].outcome;
+        std::printf("%c", oc == "stable" ? 'S' : oc == "unstable" ? 'u' : oc == "falls" ? 'x' : '.');
+      }
+      std::printf("\n");
+    }
+    std::printf("  S stable, u unstable cycle, . no cycle found, x falls; x from %g to %g\n", ax.from, ax.to);
+  }
+  return 0;
+}
+
+}  // namespace stridemap::cli

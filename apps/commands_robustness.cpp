@@ -1,0 +1,105 @@
+// `stridemap robustness CONFIG --measure NAME`: how hard a push, how rough a ground, how wrong a model
+// the gait survives (robustness/measures.hpp). Runs on all cores; with --out, every finished sample is
+// journaled at once and a rerun of the same command resumes; the CSV and JSON are written at the end,
+// atomically. A terminal shows progress and the time left.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "stridemap/robustness/disturbance.hpp"
+#include "stridemap/robustness/measures.hpp"
+
+namespace stridemap::cli {
+
+namespace {
+
+void print_text(const MeasureResult& r) {
+  const json& s = r.summary;
+  std::printf("stridemap robustness: %s\n", r.measure.c_str());
+  if (s.contains("reference")) {
+    const json& ref = s["reference"];
+    std::printf("reference gait: %s, step time %.6f s", ref["on_cycle"].get<bool>() ? "limit cycle" : "initial state",
+                ref["step_time"].get<double>());
+    if (ref.contains("spectral_radius")) std::printf(", spectral radius %.4f", ref["spectral_radius"].get<double>());
+    std::printf("\n");
+  }
+  if (r.measure == "survival" || r.measure == "recovery") {
+    std::printf("%ld/%ld samples survived %ld steps (mean steps %.2f, recovered %ld)\n", s["survived"].get<long>(),
+                s["samples_done"].get<long>(), s["steps_required"].get<long>(), s["mean_steps"].get<double>(),
+                s["recovered"].get<long>());
+    for (const auto& [k, v] : s["outcomes"].items()) std::printf("  %-18s %ld\n", k.c_str(), v.get<long>());
+    if (r.records.size() == 1 && !r.records[0].is_null()) {
+      const json& x = r.records[0];
+      std::printf("outcome: %s after %ld steps", x["outcome"].get<std::string>().c_str(), x["steps"].get<long>());
+      if (!x["steps_to_recover"].is_null()) std::printf("; back within tolerance after %ld steps", x["steps_to_recover"].get<long>());
+      std::printf("\n");
+    }
+  } else if (r.measure == "push_limit") {
+    std::printf("%-10s %6s %10s %12s %12s  %s\n", "direction", "phase", "time[s]", "survived", "fell", "fall");
+    for (const json& x : r.records) {
+      if (x.is_null()) continue;
+      std::printf("%-10s %6.3f %10.5f %12s %12s  %s\n", x["direction"].get<std::string>().c_str(), x["phase"].get<double>(),
+                  x["push_time"].get<double>(), x["survived"].is_null() ? "-" : std::to_string(x["survived"].get<double>()).c_str(),
+                  x["fell"].is_null() ? "none" : std::to_string(x["fell"].get<double>()).c_str(),
+                  x["fall"].is_null() ? "" : x["fall"]["outcome"].get<std::string>().c_str());
+    }
+  } else if (r.measure == "push_map") {
+    for (const json& p : s["per_phase"])
+      std::printf("phase %.3f: every push up to %s N s survived\n", p["phase"].get<double>(),
+                  p["largest_survived_from_zero"].is_null() ? "(none)" : p["largest_survived_from_zero"].dump().c_str());
+  } else if (r.measure == "gsn") {
+    std::printf("gait sensitivity norm (%s, %s): linearised %.6g, simulated %.6g (relative difference %.2e)\n",
+                s["disturbance"].get<std::string>().c_str(), s["units"].get<std::string>().c_str(),
+                s["gsn_linear"].get<double>(), s["gsn_simulated"].get<double>(), s["relative_difference"].get<double>());
+  } else if (r.measure == "basin") {
+    std::printf("basin slice %s x %s, %ld x %ld cells: %.1f%% survived, %.1f%% converged to the cycle\n",
+                s["axes"][0].get<std::string>().c_str(), s["axes"][1].get<std::string>().c_str(), s["cells"].get<long>(),
+                s["cells"].get<long>(), 100 * s["survived_fraction"].get<double>(), 100 * s["converged_fraction"].get<double>());
+  } else if (r.measure == "mfpt") {
+    for (const json& e : s["results"]) {
+      std::printf("roughness %.6g: Markov chain %s, Monte Carlo %s", e["roughness"].get<double>(),
+                  e.contains("markov") ? std::to_string(e["markov"].get<double>()).c_str() : "-",
+                  e.contains("monte_carlo") && !e["monte_carlo"].is_null() ? std::to_string(e["monte_carlo"].get<double>()).c_str() : "-");
+      if (e.contains("ci") && !e["ci"][0].is_null() && !e["ci"][1].is_null())
+        std::printf(" [%.4g, %.4g]", e["ci"][0].get<double>(), e["ci"][1].get<double>());
+      if (e.contains("markov_within_ci")) std::printf(" (%s)", e["markov_within_ci"].get<bool>() ? "agree" : "disagree");
+      std::printf(" steps\n");
+    }
+  }
+  if (!r.complete) std::printf("incomplete: rerun the same command to continue\n");
+}
+
+}  // namespace
+
+int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads) {
+  const Config config = load_config(o);
+  build_scenario(config);     // model checks first: bad input fails before anything is written
+  disturbance_spec(config);
+  SweepOptions sweep;
+  sweep.threads = threads;
+  sweep.progress = isatty(STDERR_FILENO) != 0;
+  if (!out_dir.empty()) sweep.journal = out_dir + "/" + measure;
+  const MeasureResult r = run_measure(measure, config, sweep);
+  json j;
+  j["measure"] = r.measure;
+  j["config"] = o.config_path;
+  j["complete"] = r.complete;
+  j["summary"] = r.summary;
+  j["records"] = r.records;
+  if (!out_dir.empty() && r.complete) {
+    ensure_directory(out_dir);
+    write_file_atomic(out_dir + "/" + measure + ".csv", measure_csv(r));
+    write_file_atomic(out_dir + "/" + measure + ".json", j.dump(2) + "\n");
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    print_text(r);
+    if (!out_dir.empty()) std::printf("written: %s/%s.csv, %s/%s.json\n", out_dir.c_str(), measure.c_str(), out_dir.c_str(), measure.c_str());
+  }
+  return r.complete ? 0 : 1;
+}
+
+}  // namespace stridemap::cli

@@ -1,0 +1,65 @@
+// Brute-force pictures of how gaits change with parameters (issue 4 sections 3-4):
+//   orbit diagram   for each parameter value, iterate the map past its transient (warm-started from
+//                   the previous value's attractor, as a slow sweep would) and record the per-step
+//                   values (step time, step length, the post-impact state); the number of distinct
+//                   values is the period of the attracting gait (period-doubling cascades show up here);
+//   stability map   on a grid of two parameters, the outcome of a fixed-point solve in each cell
+//                   (stable cycle / unstable cycle / no cycle / falls), its spectral radius and period;
+//                   rows are computed in order, the cells of a row in parallel, each warm-started from the
+//                   cell below it, so the result is bit-identical whatever the thread count.
+// Both work through ReturnMap (rebuilt per parameter value with set_parameter).
+#pragma once
+
+#include <Eigen/Dense>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "stridemap/config/config.hpp"
+
+namespace stridemap {
+
+struct OrbitDiagramOptions {
+  std::string key;
+  double from = 0.0, to = 0.0;
+  int n = 50;            // parameter values, from..to inclusive
+  int transient = 400;   // map evaluations discarded at each value
+  int record = 64;       // map evaluations recorded at each value
+  double distinct_tolerance = 1e-6;  // values closer than this count as one (period detection)
+};
+
+struct OrbitDiagramColumn {
+  double parameter = 0.0;
+  bool fell = false;
+  std::string outcome;                  // "walking" or the fall label
+  int period = 0;                       // distinct recorded step times (0 if fell, -1 if > record/2)
+  std::vector<double> step_time, step_length;
+  std::vector<Eigen::VectorXd> state;   // post-impact state after each recorded evaluation
+};
+
+using Progress = std::function<void(int done, int total)>;
+
+std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitDiagramOptions& opt,
+                                              const Progress& progress = {});
+
+struct GridAxis {
+  std::string key;
+  double from = 0.0, to = 0.0;
+  int n = 10;
+  double value(int i) const { return n == 1 ? from : from + (to - from) * i / (n - 1); }
+};
+GridAxis parse_grid_axis(const std::string& option, const std::string& text);  // KEY:FROM:TO:N
+
+struct StabilityCell {
+  double x = 0.0, y = 0.0;
+  std::string outcome;   // stable | unstable | no_cycle | falls
+  std::string detail;
+  double spectral_radius = 0.0;
+  double period = 0.0;   // step or stride time of the cycle
+  Eigen::VectorXd fixed_point;
+};
+
+std::vector<StabilityCell> stability_map(const Config& config, const GridAxis& x, const GridAxis& y, int threads,
+                                         const Progress& progress = {});
+
+}  // namespace stridemap

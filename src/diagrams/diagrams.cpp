@@ -1,0 +1,173 @@
+// Orbit diagrams and two-parameter stability maps (see the header).
+#include "stridemap/diagrams/diagrams.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "stridemap/fixedpoint/fixed_point.hpp"
+#include "stridemap/floquet/floquet.hpp"
+#include "stridemap/returnmap/return_map.hpp"
+
+namespace stridemap {
+
+namespace {
+void require_numeric_key(const std::string& option, const std::string& key) {
+  const ParamSpec* s = find_parameter(key);
+  if (!s) throw ConfigError(option + ": unknown config key '" + key + "' (did you mean '" + nearest_parameter(key) + "'?)");
+  if (s->type != ParamType::kNumber) throw ConfigError(option + ": '" + key + "' is not a numeric key");
+}
+
+int count_distinct(std::vector<double> v, double tol) {
+  std::sort(v.begin(), v.end());
+  int n = 0;
+  for (size_t i = 0; i < v.size(); ++i)
+    if (i == 0 || v[i] - v[i - 1] > tol) ++n;
+  return n;
+}
+}  // namespace
+
+std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitDiagramOptions& opt,
+                                              const Progress& progress) {
+  require_numeric_key("--param", opt.key);
+  if (opt.n < 1) throw ConfigError("--n: must be at least 1");
+  if (opt.record < 1 || opt.transient < 0) throw ConfigError("--record/--transient: must be positive");
+  std::unique_ptr<ReturnMap> map = make_return_map(config);
+  // validate the range against the key's bounds before any work
+  for (double p : {opt.from, opt.to}) {
+    Config probe = config;
+    probe.set_value(opt.key, p);
+  }
+  std::vector<OrbitDiagramColumn> out;
+  Eigen::VectorXd x = map->initial_state();
+  const int steps_per_eval = map->steps_per_evaluation();
+  for (int i = 0; i < opt.n; ++i) {
+    const double p = opt.n == 1 ? opt.from : opt.from + (opt.to - opt.from) * i / (opt.n - 1);
+    map->set_parameter(opt.key, p);
+    OrbitDiagramColumn col;
+    col.parameter = p;
+    col.outcome = "walking";
+    Eigen::VectorXd y = x;
+    bool ok = true;
+    for (int k = 0; k < opt.transient + opt.record && ok; ++k) {
+      const MapEvaluation ev = map->evaluate(y, false);
+      if (!ev.ok) {
+        ok = false;
+        col.fell = true;
+        col.outcome = outcome_name(ev.outcome);
+        break;
+      }
+      y = ev.x_next;
+      if (k >= opt.transient) {
+        col.step_time.push_back(ev.time / steps_per_eval);
+        col.step_length.push_back(ev.length / steps_per_eval);
+        col.state.push_back(y);
+      }
+    }
+    if (ok) {
+      const int d = count_distinct(col.step_time, opt.distinct_tolerance);
+      col.period = d > opt.record / 2 ? -1 : d;
+      x = y;  // the next value starts from this attractor
+    } else {
+      x = map->initial_state();
+    }
+    out.push_back(std::move(col));
+    if (progress) progress(i + 1, opt.n);
+  }
+  return out;
+}
+
+GridAxis parse_grid_axis(const std::string& option, const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ':')) parts.push_back(item);
+  if (parts.size() != 4) throw ConfigError(option + ": expected KEY:FROM:TO:N, got '" + text + "'");
+  GridAxis a;
+  a.key = parts[0];
+  require_numeric_key(option, a.key);
+  try {
+    a.from = std::stod(parts[1]);
+    a.to = std::stod(parts[2]);
+    a.n = std::stoi(parts[3]);
+  } catch (const std::exception&) {
+    throw ConfigError(option + ": FROM, TO must be numbers and N an integer in '" + text + "'");
+  }
+  if (a.n < 1 || a.n > 10000 || !std::isfinite(a.from) || !std::isfinite(a.to))
+    throw ConfigError(option + ": N must be in 1..10000 and FROM, TO finite");
+  return a;
+}
+
+namespace {
+StabilityCell solve_cell(ReturnMap& map, const GridAxis& ax, const GridAxis& ay, int i, int j,
+                         const Eigen::VectorXd& guess) {
+  StabilityCell c;
+  c.x = ax.value(i);
+  c.y = ay.value(j);
+  map.set_parameter(ax.key, c.x);
+  map.set_parameter(ay.key, c.y);
+  FixedPointResult r = find_fixed_point(map, guess);
+  if (!r.converged) {
+    // a second guess by simulation from the config's initial state
+    bool ok = false;
+    const Eigen::VectorXd g = guess_by_iteration(map, map.initial_state(), 30, &ok);
+    if (ok) r = find_fixed_point(map, g);
+    if (!r.converged) {
+      const MapEvaluation ev = map.evaluate(map.initial_state(), false);
+      c.outcome = ev.ok ? "no_cycle" : "falls";
+      c.detail = ev.ok ? r.reason : std::string(outcome_name(ev.outcome));
+      return c;
+    }
+  }
+  const FloquetResult f = floquet_multipliers(r.at.jacobian, map.structural_zero_count(r.at));
+  c.outcome = f.stable ? "stable" : "unstable";
+  c.spectral_radius = f.spectral_radius;
+  c.period = r.at.time;
+  c.fixed_point = r.x;
+  return c;
+}
+}  // namespace
+
+std::vector<StabilityCell> stability_map(const Config& config, const GridAxis& ax, const GridAxis& ay, int threads,
+                                         const Progress& progress) {
+  for (const GridAxis* a : {&ax, &ay})
+    for (double v : {a->from, a->to}) {
+      Config probe = config;
+      probe.set_value(a->key, v);  // bounds checked before any work
+    }
+  threads = std::max(1, threads);
+  std::vector<std::unique_ptr<ReturnMap>> maps;
+  for (int t = 0; t < threads; ++t) maps.push_back(make_return_map(config));
+  std::vector<StabilityCell> cells(size_t(ax.n) * ay.n);
+  auto at = [&](int i, int j) -> StabilityCell& { return cells[size_t(j) * ax.n + i]; };
+  int done = 0;
+  // first row: along x, each cell from its left neighbour
+  Eigen::VectorXd guess = maps[0]->initial_state();
+  for (int i = 0; i < ax.n; ++i) {
+    at(i, 0) = solve_cell(*maps[0], ax, ay, i, 0, guess);
+    if (at(i, 0).fixed_point.size()) guess = at(i, 0).fixed_point;
+    if (progress) progress(++done, ax.n * ay.n);
+  }
+  // later rows: each cell from the cell below it, the cells of a row in parallel
+  for (int j = 1; j < ay.n; ++j) {
+    std::atomic<int> next{0};
+    auto work = [&](int t) {
+      for (int i = next++; i < ax.n; i = next++) {
+        const StabilityCell& below = at(i, j - 1);
+        const Eigen::VectorXd g = below.fixed_point.size() ? below.fixed_point : maps[t]->initial_state();
+        at(i, j) = solve_cell(*maps[t], ax, ay, i, j, g);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (std::thread& th : pool) th.join();
+    done += ax.n;
+    if (progress) progress(done, ax.n * ay.n);
+  }
+  return cells;
+}
+
+}  // namespace stridemap

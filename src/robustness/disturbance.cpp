@@ -1,0 +1,121 @@
+// DisturbanceSpec from the config, seeded random streams, and per-step disturbances of a sample.
+#include "stridemap/robustness/disturbance.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace stridemap {
+
+namespace {
+Eigen::Vector3d vector3(const Config& c, const std::string& key, const Eigen::Vector3d& def) {
+  if (!c.has(key)) return def;
+  const std::vector<double> v = c.vector(key);
+  if (v.size() != 3) throw ConfigError(key + ": expected 3 values, got " + std::to_string(v.size()));
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+}  // namespace
+
+DisturbanceSpec disturbance_spec(const Config& c) {
+  DisturbanceSpec d;
+  d.model_type = c.string("model.type");
+  const bool biped = d.model_type == "biped3d";
+  d.push.magnitude = c.number("disturbance.push.magnitude");
+  const Eigen::Vector3d dir = vector3(c, "disturbance.push.direction", Eigen::Vector3d::UnitX());
+  if (dir.norm() < 1e-12) throw ConfigError("disturbance.push.direction: must not be zero");
+  d.push.direction = dir.normalized();
+  d.push.step = c.integer("disturbance.push.step");
+  d.push.phase = c.number("disturbance.push.phase");
+  d.push.nominal_step_time = c.number("disturbance.push.nominal_step_time");
+  if (d.push.active() && d.model_type == "simplest_walker")
+    throw ConfigError("disturbance.push.magnitude: the simplest walker has no push model (massless legs); "
+                      "use biped3d or compass_gait");
+  if (!biped && std::abs(d.push.direction[1]) > 1e-12)
+    throw ConfigError("disturbance.push.direction: a planar model has no lateral (y) freedom");
+  d.height_change = c.number("disturbance.height.change");
+  d.height_step = c.integer("disturbance.height.step");
+  d.slope_change = c.number("disturbance.slope.change");
+  d.slope_step = c.integer("disturbance.slope.step");
+  d.terrain_height_sd = c.number("disturbance.terrain.height_sd");
+  d.terrain_slope_sd = c.number("disturbance.terrain.slope_sd");
+  d.terrain_uniform = c.string("disturbance.terrain.distribution") == "uniform";
+  d.terrain_first_step = c.integer("disturbance.terrain.first_step");
+  d.seed = static_cast<std::uint64_t>(c.integer("disturbance.seed"));
+  d.torque_noise_sd = vector3(c, "disturbance.torque.noise_sd", Eigen::Vector3d::Zero());
+  d.q_noise_sd = vector3(c, "disturbance.sensor.q_sd", Eigen::Vector3d::Zero());
+  d.qd_noise_sd = vector3(c, "disturbance.sensor.qd_sd", Eigen::Vector3d::Zero());
+  if (!biped && d.controller_noise())
+    throw ConfigError("disturbance.torque.noise_sd: controller noise needs biped3d's controller (model.type is " +
+                      d.model_type + ")");
+  return d;
+}
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t sample, std::uint64_t stream) {
+  return splitmix64(splitmix64(splitmix64(seed) ^ sample) ^ (stream * 0xd1b54a32d192ed03ULL));
+}
+
+double RandomStream::normal() {
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
+  }
+  double u1 = uniform();
+  while (u1 <= 0.0) u1 = uniform();
+  const double u2 = uniform();
+  const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * M_PI * u2;
+  spare_ = r * std::sin(a);
+  has_spare_ = true;
+  return r * std::cos(a);
+}
+
+double RandomStream::deviate(double sd, bool uniform_distribution) {
+  if (uniform_distribution) return std::sqrt(3.0) * sd * (2.0 * uniform() - 1.0);
+  return sd * normal();
+}
+
+SampleDisturbances::SampleDisturbances(const DisturbanceSpec& spec, std::uint64_t sample)
+    : spec_(spec),
+      height_(stream_seed(spec.seed, sample, kTerrainHeightStream)),
+      slope_(stream_seed(spec.seed, sample, kTerrainSlopeStream)),
+      noise_(stream_seed(spec.seed, sample, kControllerNoiseStream)) {
+  if (spec.push.active() && spec.push.phase > 0.0 && spec.push.nominal_step_time <= 0.0)
+    throw std::logic_error("SampleDisturbances: the push phase needs a nominal step time (resolve it first)");
+}
+
+const StepDisturbance& SampleDisturbances::step(long k) {
+  if (k != next_) throw std::logic_error("SampleDisturbances: steps must be generated in order");
+  ++next_;
+  const DisturbanceSpec& s = spec_;
+  StepDisturbance d;
+  const bool terrain = k >= s.terrain_first_step;
+  d.ground_height = (k == s.height_step ? s.height_change : 0.0);
+  if (terrain && s.terrain_height_sd > 0.0) d.ground_height += height_.deviate(s.terrain_height_sd, s.terrain_uniform);
+  double slope = k >= s.slope_step ? s.slope_change : 0.0;
+  if (terrain && s.terrain_slope_sd > 0.0) slope += slope_.deviate(s.terrain_slope_sd, s.terrain_uniform);
+  d.slope_offset = slope;
+  d.frame_rotation = slope - previous_slope_offset_;
+  previous_slope_offset_ = slope;
+  if (s.push.active() && k == s.push.step) {
+    d.push = true;
+    d.push_time = s.push.time();
+    d.push_impulse = s.push.magnitude * s.push.direction;
+  }
+  if (s.controller_noise()) {
+    d.controller_noise = true;
+    for (int i = 0; i < 3; ++i) {
+      d.torque_offset[i] = s.torque_noise_sd[i] > 0.0 ? noise_.deviate(s.torque_noise_sd[i], false) : 0.0;
+      d.q_offset[i] = s.q_noise_sd[i] > 0.0 ? noise_.deviate(s.q_noise_sd[i], false) : 0.0;
+      d.qd_offset[i] = s.qd_noise_sd[i] > 0.0 ? noise_.deviate(s.qd_noise_sd[i], false) : 0.0;
+    }
+  }
+  current_ = d;
+  return current_;
+}
+
+}  // namespace stridemap

@@ -1,0 +1,49 @@
+// Pieces shared by the measures' implementations (not installed).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "stridemap/config/config.hpp"
+#include "stridemap/robustness/disturbance.hpp"
+#include "stridemap/robustness/measures.hpp"
+#include "stridemap/robustness/sweep.hpp"
+#include "stridemap/robustness/walker.hpp"
+
+namespace stridemap::robustness_detail {
+
+using nlohmann::json;
+
+struct Context {
+  Config config;
+  DisturbanceSpec spec;   // push phase resolved to a time
+  GaitReference ref;
+  long steps = 20;
+  double tolerance = 1e-3;
+};
+
+Context make_context(const Config& config, bool need_cycle);
+
+// The options of one sweep (stage) of a measure: journal "<prefix>.<stage>.journal", fingerprint of
+// the measure, stage, config and the stage's own description.
+SweepOptions stage_options(const SweepOptions& base, const std::string& measure, const std::string& stage,
+                           const Config& config, const json& extra = json());
+
+json reference_json(const Context& c);
+
+// Walks from the reference under a sample's disturbances; fills outcome, steps, recovery figures.
+struct WalkFigures {
+  WalkOutcome walk;
+  long first_out = -1, last_out = -1;  // first and last step whose post-impact state is beyond tolerance
+  double final_deviation = 0.0;
+  std::vector<double> deviations;      // after every completed step (if asked)
+  bool survived(long steps) const { return walk.steps_completed >= steps; }
+  json to_json(long steps) const;
+};
+WalkFigures walk_from_reference(DisturbedWalker& w, const Context& c, const DisturbanceSpec& spec, std::uint64_t sample,
+                                const Eigen::VectorXd& x0, bool keep_deviations);
+
+MeasureResult run_gsn(const Config& config, const SweepOptions& sweep);
+MeasureResult run_mfpt(const Config& config, const SweepOptions& sweep);
+
+}  // namespace stridemap::robustness_detail

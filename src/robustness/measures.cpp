@@ -1,0 +1,429 @@
+// Survival, recovery, push map, push limit and basin slices; the measure dispatcher and CSV output.
+#include "stridemap/robustness/measures.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "measure_common.hpp"
+
+namespace stridemap {
+
+using namespace robustness_detail;
+
+namespace robustness_detail {
+
+Context make_context(const Config& config, bool need_cycle) {
+  Context c;
+  c.config = config;
+  c.spec = disturbance_spec(config);
+  c.steps = config.integer("robustness.steps");
+  c.tolerance = config.number("robustness.recovery.tolerance");
+  c.ref = find_gait_reference(config, need_cycle && config.string("robustness.start") == "cycle");
+  if (c.spec.push.nominal_step_time <= 0.0) c.spec.push.nominal_step_time = c.ref.step_time;
+  return c;
+}
+
+SweepOptions stage_options(const SweepOptions& base, const std::string& measure, const std::string& stage,
+                           const Config& config, const json& extra) {
+  SweepOptions o = base;
+  if (!base.journal.empty()) o.journal = base.journal + "." + stage + ".journal";
+  json f;
+  f["measure"] = measure;
+  f["stage"] = stage;
+  f["config"] = config.effective_values();
+  f["extra"] = extra;
+  o.fingerprint = f.dump();
+  o.label = measure + (stage == measure ? "" : " " + stage);
+  return o;
+}
+
+json reference_json(const Context& c) {
+  json j;
+  j["on_cycle"] = c.ref.on_cycle;
+  std::vector<double> x(c.ref.x.data(), c.ref.x.data() + c.ref.x.size());
+  j["x"] = x;
+  j["side"] = side_name(c.ref.side);
+  j["step_time"] = c.ref.step_time;
+  j["step_times"] = c.ref.step_times;
+  j["step_lengths"] = c.ref.step_lengths;
+  if (c.ref.on_cycle) {
+    j["fixed_point_residual"] = c.ref.fixed_point_residual;
+    j["spectral_radius"] = c.ref.spectral_radius;
+    json m = json::array();
+    for (const auto& v : c.ref.multipliers) m.push_back({v.real(), v.imag()});
+    j["multipliers"] = m;
+  }
+  return j;
+}
+
+json WalkFigures::to_json(long steps) const {
+  json r;
+  r["outcome"] = outcome_name(walk.outcome);
+  if (!walk.detail.empty()) r["detail"] = walk.detail;
+  r["steps"] = walk.steps_completed;
+  r["survived"] = survived(steps);
+  r["left_tolerance_at"] = first_out;  // -1: never
+  const bool recovered = survived(steps) && last_out < steps - 1;
+  r["recovered"] = recovered;
+  r["steps_to_recover"] = recovered ? json(first_out < 0 ? 0 : last_out - first_out + 1) : json();
+  r["final_deviation"] = final_deviation;
+  return r;
+}
+
+WalkFigures walk_from_reference(DisturbedWalker& w, const Context& c, const DisturbanceSpec& spec, std::uint64_t sample,
+                                const Eigen::VectorXd& x0, bool keep_deviations) {
+  WalkFigures f;
+  SampleDisturbances sd(spec, sample);
+  const bool disturbed = spec.any();
+  auto dist = [&](long k) -> const StepDisturbance* {
+    const StepDisturbance& d = sd.step(k);
+    return disturbed ? &d : nullptr;
+  };
+  auto on_step = [&](long k, const StepSummary& s) {
+    if (s.outcome != Outcome::kWalking) return true;
+    const double dev = c.ref.distance(k, s.x_plus);
+    if (dev > c.tolerance) {
+      if (f.first_out < 0) f.first_out = k;
+      f.last_out = k;
+    }
+    f.final_deviation = dev;
+    if (keep_deviations) f.deviations.push_back(dev);
+    return true;
+  };
+  f.walk = w.walk(x0, c.ref.side, c.steps, dist, on_step);
+  return f;
+}
+
+}  // namespace robustness_detail
+
+namespace {
+
+MeasureResult from_sweep(const std::string& measure, const SweepResult& s) {
+  MeasureResult r;
+  r.measure = measure;
+  r.records = s.records;
+  r.complete = s.complete;
+  r.computed = s.computed;
+  r.resumed = s.resumed;
+  return r;
+}
+
+TaskFactory walker_tasks(const Config& config, std::function<json(DisturbedWalker&, long)> fn) {
+  return [config, fn]() -> SampleTask {
+    std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
+    return [w, fn](long i) { return fn(*w, i); };
+  };
+}
+
+// survival and recovery
+MeasureResult run_survival(const std::string& measure, const Config& config, const SweepOptions& base) {
+  const Context c = make_context(config, true);
+  const long samples = config.integer("robustness.samples");
+  const bool recovery = measure == "recovery";
+  const SweepResult s = run_sweep(samples,
+                                  walker_tasks(config,
+                                               [c, recovery](DisturbedWalker& w, long i) {
+                                                 const WalkFigures f = walk_from_reference(w, c, c.spec, i, c.ref.x, recovery);
+                                                 json r = f.to_json(c.steps);
+                                                 r["sample"] = i;
+                                                 if (recovery) r["deviations"] = f.deviations;
+                                                 return r;
+                                               }),
+                                  stage_options(base, measure, measure, config));
+  MeasureResult r = from_sweep(measure, s);
+  r.csv_columns = {"sample", "outcome", "steps", "survived", "recovered", "steps_to_recover", "left_tolerance_at",
+                   "final_deviation"};
+  long survived = 0, done = 0, recovered = 0;
+  double mean_steps = 0.0;
+  std::map<std::string, long> outcomes;
+  for (const json& rec : r.records) {
+    if (rec.is_null()) continue;
+    ++done;
+    survived += rec["survived"].get<bool>();
+    recovered += rec["recovered"].get<bool>();
+    mean_steps += rec["steps"].get<double>();
+    ++outcomes[rec["outcome"].get<std::string>()];
+  }
+  r.summary["reference"] = reference_json(c);
+  r.summary["steps_required"] = c.steps;
+  r.summary["samples"] = samples;
+  r.summary["samples_done"] = done;
+  r.summary["survived"] = survived;
+  r.summary["survival_fraction"] = done ? double(survived) / double(done) : 0.0;
+  r.summary["recovered"] = recovered;
+  r.summary["mean_steps"] = done ? mean_steps / double(done) : 0.0;
+  r.summary["outcomes"] = outcomes;
+  r.summary["push_time"] = c.spec.push.active() ? json(c.spec.push.time()) : json();
+  return r;
+}
+
+MeasureResult run_push_map(const Config& config, const SweepOptions& base) {
+  const Context c = make_context(config, true);
+  const std::vector<double> mags = config.has("robustness.push_map.magnitudes")
+                                       ? config.vector("robustness.push_map.magnitudes")
+                                       : std::vector<double>{0, 5, 10, 15, 20, 25, 30};
+  const std::vector<double> phases =
+      config.has("robustness.phases") ? config.vector("robustness.phases") : std::vector<double>{0.1, 0.3, 0.5, 0.7, 0.9};
+  if (mags.empty()) throw ConfigError("robustness.push_map.magnitudes: needs at least one magnitude");
+  if (phases.empty()) throw ConfigError("robustness.phases: needs at least one phase");
+  if (c.spec.model_type == "simplest_walker")
+    throw ConfigError("model.type: push_map needs a push model (biped3d or compass_gait)");
+  const long n = static_cast<long>(mags.size() * phases.size());
+  const SweepResult s = run_sweep(
+      n,
+      walker_tasks(config,
+                   [c, mags, phases](DisturbedWalker& w, long i) {
+                     const size_t ip = static_cast<size_t>(i) / mags.size(), im = static_cast<size_t>(i) % mags.size();
+                     DisturbanceSpec spec = c.spec;
+                     spec.push.magnitude = mags[im];
+                     spec.push.phase = phases[ip];
+                     const WalkFigures f = walk_from_reference(w, c, spec, i, c.ref.x, false);
+                     json r = f.to_json(c.steps);
+                     r["cell"] = i;
+                     r["phase"] = phases[ip];
+                     r["push_time"] = spec.push.time();
+                     r["magnitude"] = mags[im];
+                     return r;
+                   }),
+      stage_options(base, "push_map", "push_map", config));
+  MeasureResult r = from_sweep("push_map", s);
+  r.csv_columns = {"cell", "phase", "push_time", "magnitude", "outcome", "steps", "survived", "recovered",
+                   "steps_to_recover", "final_deviation"};
+  r.summary["reference"] = reference_json(c);
+  r.summary["steps_required"] = c.steps;
+  r.summary["direction"] = {c.spec.push.direction[0], c.spec.push.direction[1], c.spec.push.direction[2]};
+  r.summary["pushed_step"] = c.spec.push.step;
+  r.summary["magnitudes"] = mags;
+  r.summary["phases"] = phases;
+  // largest magnitude survived with every smaller one also survived, per phase
+  json per_phase = json::array();
+  for (size_t ip = 0; ip < phases.size(); ++ip) {
+    double best = -1.0;
+    for (size_t im = 0; im < mags.size(); ++im) {
+      const json& rec = r.records[ip * mags.size() + im];
+      if (rec.is_null() || !rec["survived"].get<bool>()) break;
+      best = mags[im];
+    }
+    per_phase.push_back({{"phase", phases[ip]}, {"largest_survived_from_zero", best < 0 ? json() : json(best)}});
+  }
+  r.summary["per_phase"] = per_phase;
+  return r;
+}
+
+Eigen::Vector3d named_direction(const std::string& n, const DisturbanceSpec& spec) {
+  if (n == "forward") return Eigen::Vector3d::UnitX();
+  if (n == "backward") return -Eigen::Vector3d::UnitX();
+  if (n == "left") return Eigen::Vector3d::UnitY();
+  if (n == "right") return -Eigen::Vector3d::UnitY();
+  if (n == "up") return Eigen::Vector3d::UnitZ();
+  if (n == "down") return -Eigen::Vector3d::UnitZ();
+  return spec.push.direction;  // configured
+}
+
+MeasureResult run_push_limit(const Config& config, const SweepOptions& base) {
+  const Context c = make_context(config, true);
+  std::vector<std::string> dirs = config.string_list("robustness.directions");
+  if (!config.has("robustness.directions")) dirs = {"forward", "backward", "left", "right"};
+  if (c.spec.model_type != "biped3d") {
+    if (!config.has("robustness.directions")) dirs = {"forward", "backward"};
+    for (const std::string& d : dirs)
+      if (d == "left" || d == "right")
+        throw ConfigError("robustness.directions: '" + d + "' is lateral; a planar model has no lateral freedom");
+  }
+  if (c.spec.model_type == "simplest_walker")
+    throw ConfigError("model.type: push_limit needs a push model (biped3d or compass_gait)");
+  if (dirs.empty()) throw ConfigError("robustness.directions: needs at least one direction");
+  const std::vector<double> phases =
+      config.has("robustness.phases") ? config.vector("robustness.phases") : std::vector<double>{0.1, 0.3, 0.5, 0.7, 0.9};
+  if (phases.empty()) throw ConfigError("robustness.phases: needs at least one phase");
+  const double start = config.number("robustness.push_limit.start"), max = config.number("robustness.push_limit.max");
+  const double rtol = config.number("robustness.push_limit.rtol");
+  if (start > max) throw ConfigError("robustness.push_limit.start: larger than robustness.push_limit.max");
+  const long n = static_cast<long>(dirs.size() * phases.size());
+  const SweepResult s = run_sweep(
+      n,
+      walker_tasks(config,
+                   [c, dirs, phases, start, max, rtol](DisturbedWalker& w, long i) {
+                     const size_t id = static_cast<size_t>(i) / phases.size(), ip = static_cast<size_t>(i) % phases.size();
+                     DisturbanceSpec spec = c.spec;
+                     spec.push.direction = named_direction(dirs[id], c.spec);
+                     spec.push.phase = phases[ip];
+                     int evaluations = 0;
+                     json fall;
+                     auto survives = [&](double m) {
+                       spec.push.magnitude = m;
+                       ++evaluations;
+                       const WalkFigures f = walk_from_reference(w, c, spec, i, c.ref.x, false);
+                       if (!f.survived(c.steps))
+                         fall = {{"outcome", outcome_name(f.walk.outcome)}, {"steps", f.walk.steps_completed}};
+                       return f.survived(c.steps);
+                     };
+                     json r;
+                     r["case"] = i;
+                     r["direction"] = dirs[id];
+                     r["vector"] = {spec.push.direction[0], spec.push.direction[1], spec.push.direction[2]};
+                     r["phase"] = phases[ip];
+                     r["push_time"] = spec.push.time();
+                     if (!survives(0.0)) {
+                       r["survived"] = json();
+                       r["fell"] = 0.0;
+                       r["note"] = "falls without a push";
+                       r["fall"] = fall;
+                       r["evaluations"] = evaluations;
+                       return r;
+                     }
+                     double lo = 0.0, hi = -1.0;  // doubling from `start` up to `max`
+                     for (double m = start;;) {
+                       if (!survives(m)) {
+                         hi = m;
+                         break;
+                       }
+                       lo = m;
+                       if (m >= max) break;
+                       m = std::min(2.0 * m, max);
+                     }
+                     json fall_hi = fall;
+                     if (hi > 0.0) {
+                       while (hi - lo > rtol * hi) {
+                         const double mid = 0.5 * (lo + hi);
+                         if (survives(mid)) {
+                           lo = mid;
+                         } else {
+                           hi = mid;
+                           fall_hi = fall;
+                         }
+                       }
+                     }
+                     r["survived"] = lo;
+                     r["fell"] = hi > 0.0 ? json(hi) : json();
+                     if (hi <= 0.0) r["note"] = "survives every push up to robustness.push_limit.max";
+                     r["fall"] = fall_hi;
+                     r["evaluations"] = evaluations;
+                     return r;
+                   }),
+      stage_options(base, "push_limit", "push_limit", config));
+  MeasureResult r = from_sweep("push_limit", s);
+  r.csv_columns = {"case", "direction", "phase", "push_time", "survived", "fell", "evaluations"};
+  r.summary["reference"] = reference_json(c);
+  r.summary["steps_required"] = c.steps;
+  r.summary["rtol"] = rtol;
+  r.summary["pushed_step"] = c.spec.push.step;
+  return r;
+}
+
+MeasureResult run_basin(const Config& config, const SweepOptions& base) {
+  const Context c = make_context(config, true);
+  auto walker = make_walker(config);
+  const std::vector<std::string> names = walker->coordinate_names();
+  std::vector<std::string> axes = config.string_list("robustness.basin.axes");
+  if (!config.has("robustness.basin.axes")) axes = {names[0], names[1]};
+  if (axes.size() != 2) throw ConfigError("robustness.basin.axes: expected two coordinate names");
+  int ax[2];
+  for (int a = 0; a < 2; ++a) {
+    ax[a] = -1;
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == axes[a]) ax[a] = static_cast<int>(i);
+    if (ax[a] < 0) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw ConfigError("robustness.basin.axes: '" + axes[a] + "' is not a coordinate of " + c.spec.model_type +
+                        " (" + known + ")");
+    }
+  }
+  if (ax[0] == ax[1]) throw ConfigError("robustness.basin.axes: the two axes must differ");
+  const std::vector<double> range = config.has("robustness.basin.range") ? config.vector("robustness.basin.range")
+                                                                         : std::vector<double>{-0.05, 0.05, -0.2, 0.2};
+  if (range.size() != 4) throw ConfigError("robustness.basin.range: expected 4 values lo1, hi1, lo2, hi2");
+  if (range[0] > range[1] || range[2] > range[3]) throw ConfigError("robustness.basin.range: lo must not exceed hi");
+  const long cells = config.integer("robustness.basin.cells");
+  auto offset = [cells](double lo, double hi, long i) {
+    return cells == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * double(i) / double(cells - 1);
+  };
+  const SweepResult s = run_sweep(
+      cells * cells,
+      walker_tasks(config,
+                   [c, ax, range, cells, offset](DisturbedWalker& w, long i) {
+                     const long i1 = i % cells, i2 = i / cells;
+                     const double d1 = offset(range[0], range[1], i1), d2 = offset(range[2], range[3], i2);
+                     Eigen::VectorXd x0 = c.ref.x;
+                     x0[ax[0]] += d1;
+                     x0[ax[1]] += d2;
+                     const WalkFigures f = walk_from_reference(w, c, c.spec, i, x0, false);
+                     json r = f.to_json(c.steps);
+                     r["cell"] = i;
+                     r["i1"] = i1;
+                     r["i2"] = i2;
+                     r["d1"] = d1;
+                     r["d2"] = d2;
+                     r["converged"] = f.survived(c.steps) && f.final_deviation <= c.tolerance;
+                     return r;
+                   }),
+      stage_options(base, "basin", "basin", config));
+  MeasureResult r = from_sweep("basin", s);
+  r.csv_columns = {"cell", "i1", "i2", "d1", "d2", "outcome", "steps", "survived", "converged", "final_deviation"};
+  r.summary["reference"] = reference_json(c);
+  r.summary["axes"] = axes;
+  r.summary["range"] = range;
+  r.summary["cells"] = cells;
+  r.summary["steps_required"] = c.steps;
+  long survived = 0, converged = 0, done = 0;
+  for (const json& rec : r.records) {
+    if (rec.is_null()) continue;
+    ++done;
+    survived += rec["survived"].get<bool>();
+    converged += rec["converged"].get<bool>();
+  }
+  r.summary["survived_fraction"] = done ? double(survived) / double(done) : 0.0;
+  r.summary["converged_fraction"] = done ? double(converged) / double(done) : 0.0;
+  return r;
+}
+
+}  // namespace
+
+const std::vector<std::string>& measure_names() {
+  static const std::vector<std::string> n = {"survival", "recovery", "push_map", "push_limit", "gsn", "basin", "mfpt"};
+  return n;
+}
+
+MeasureResult run_measure(const std::string& measure, const Config& config, const SweepOptions& sweep) {
+  if (measure == "survival" || measure == "recovery") return run_survival(measure, config, sweep);
+  if (measure == "push_map") return run_push_map(config, sweep);
+  if (measure == "push_limit") return run_push_limit(config, sweep);
+  if (measure == "basin") return run_basin(config, sweep);
+  if (measure == "gsn") return run_gsn(config, sweep);
+  if (measure == "mfpt") return run_mfpt(config, sweep);
+  std::string known;
+  for (const auto& n : measure_names()) known += (known.empty() ? "" : ", ") + n;
+  throw ConfigError("--measure: unknown measure '" + measure + "' (known: " + known + ")");
+}
+
+std::string measure_csv(const MeasureResult& r) {
+  std::ostringstream o;
+  for (size_t i = 0; i < r.csv_columns.size(); ++i) o << (i ? "," : "") << r.csv_columns[i];
+  o << "\n";
+  for (const json& rec : r.records) {
+    if (rec.is_null()) continue;
+    for (size_t i = 0; i < r.csv_columns.size(); ++i) {
+      if (i) o << ",";
+      if (!rec.contains(r.csv_columns[i])) continue;
+      const json& v = rec[r.csv_columns[i]];
+      if (v.is_number_float()) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.17g", v.get<double>());
+        o << b;
+      } else if (v.is_boolean()) {
+        o << (v.get<bool>() ? 1 : 0);
+      } else if (v.is_string()) {
+        o << v.get<std::string>();
+      } else if (!v.is_null()) {
+        o << v.dump();
+      }
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace stridemap

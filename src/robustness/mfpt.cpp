@@ -1,0 +1,382 @@
+// Mean first-passage time on random terrain (Byl & Tedrake, "Metastable walking machines", IJRR 28(8),
+// 2009): the expected number of steps walked from the limit cycle before a fall, two ways.
+//
+// Monte Carlo: robustness.mfpt.samples walks from the cycle, each on its own terrain (its own random
+// stream), until a fall or robustness.mfpt.max_steps. Without censored walks the estimate is the mean
+// of the steps walked, with a normal-approximation interval mean +- z s / sqrt(n). With censored walks
+// it is the geometric maximum-likelihood estimate C / F (C steps walked in all, F falls), the interval
+// from Wilson-Hilferty bounds on F (exact enough for F >= 5).
+//
+// Markov chain: the one-step map x_{k+1} = P(x_k, h_k) on post-impact states (biped3d: mirrored to
+// the starting side, which needs a symmetric gait), with h_k the landing height of step k drawn
+// independently each step, is a Markov chain. We discretise it: states are the nodes of a mesh of d
+// (1 or 2) coordinates along the dominant eigendirections of dP/dx at the cycle, x = x* + V_d s, plus
+// an absorbing fall state; the terrain distribution becomes Q equal-probability nodes (quantile
+// midpoints). From every node and terrain node one step is simulated; the result's coordinates
+// s' = (V^-1 (x' - x*))_{1..d} are spread over the neighbouring nodes by linear (bilinear)
+// interpolation weights (clamped at the mesh border), or go to the fall state. The expected steps
+// before absorption m solve (I - T) m = T 1 (T: transitions between mesh nodes); the answer is m at
+// the cycle's node. The mesh spans +- mesh_sigmas standard deviations of the linearised stationary
+// spread of each coordinate (x_{k+1} - x* = A (x_k - x*) + b h_k).
+// Pitfall: the reduction drops the components of x' along the other eigendirections. They decay
+// like their multipliers, but each step injects a new one proportional to h_k; when they matter for
+// the next step's fall, the chain is biased (in either direction). A gait with one dominant real
+// multiplier and small others reduces well to d = 1; a complex dominant pair needs d = 2.
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+#include "measure_common.hpp"
+#include "stridemap/returnmap/return_map.hpp"
+
+namespace stridemap::robustness_detail {
+
+namespace {
+
+// Inverse of the standard normal CDF (Acklam's rational approximation, relative error < 1.2e-9).
+double normal_quantile(double p) {
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                             6.680131188771972e+01,  -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                             3.754408661907416e+00};
+  const double pl = 0.02425;
+  if (p < pl) {
+    const double q = std::sqrt(-2 * std::log(p));
+    return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  }
+  if (p > 1 - pl) return -normal_quantile(1 - p);
+  const double q = p - 0.5, r = q * q;
+  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+}
+
+// Terrain nodes: quantile midpoints of the height distribution, equal probability 1/Q each.
+std::vector<double> terrain_nodes(double sd, bool uniform, int Q) {
+  std::vector<double> h(static_cast<size_t>(Q));
+  for (int q = 0; q < Q; ++q) {
+    const double p = (q + 0.5) / Q;
+    h[q] = uniform ? std::sqrt(3.0) * sd * (2.0 * p - 1.0) : sd * normal_quantile(p);
+  }
+  return h;
+}
+
+// Wilson-Hilferty quantile of a chi-square with k degrees of freedom.
+double chi2_quantile(double p, double k) {
+  const double z = normal_quantile(p), a = 2.0 / (9.0 * k);
+  const double t = 1.0 - a + z * std::sqrt(a);
+  return k * t * t * t;
+}
+
+struct MeshGeometry {
+  int d = 1, n = 61;
+  Eigen::MatrixXd V, Vinv;     // real eigenbasis of the one-step Jacobian, columns; first d: the mesh
+  std::vector<double> half;    // mesh half-widths per dimension
+  std::vector<double> multiplier_abs;
+  long nodes() const { return d == 1 ? n : long(n) * n; }
+  double coordinate(int dim, long node) const {
+    const long i = dim == 0 ? node % n : node / n;
+    return -half[dim] + 2.0 * half[dim] * double(i) / double(n - 1);
+  }
+};
+
+}  // namespace
+
+MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
+  const Context c = make_context(config, true);
+  if (!c.ref.on_cycle) throw ConfigError("robustness.start: the first-passage time is taken from the limit cycle (cycle)");
+  if (c.spec.terrain_slope_sd > 0.0)
+    throw ConfigError("disturbance.terrain.slope_sd: mfpt uses landing heights only (the slope offset of a step "
+                      "depends on the previous one's, so post-impact states alone are not a Markov chain)");
+  if (c.spec.push.active() || c.spec.height_change != 0.0 || c.spec.slope_change != 0.0 || c.spec.controller_noise())
+    throw ConfigError("disturbance.push.magnitude: mfpt takes random terrain only (set the other disturbances to 0)");
+  if (c.spec.terrain_first_step != 0) throw ConfigError("disturbance.terrain.first_step: mfpt needs terrain from step 0");
+  std::vector<double> roughness =
+      config.has("robustness.mfpt.roughness") ? config.vector("robustness.mfpt.roughness") : std::vector<double>{};
+  if (roughness.empty()) roughness = {c.spec.terrain_height_sd};
+  for (double r : roughness)
+    if (r <= 0.0)
+      throw ConfigError("robustness.mfpt.roughness: every roughness must be positive (or set disturbance.terrain.height_sd)");
+  const long samples = config.integer("robustness.mfpt.samples"), max_steps = config.integer("robustness.mfpt.max_steps");
+  const double confidence = config.number("robustness.mfpt.confidence");
+  const int Q = static_cast<int>(config.integer("robustness.mfpt.terrain_nodes"));
+  const double sigmas = config.number("robustness.mfpt.mesh_sigmas");
+
+  // one-step map at the cycle, in the starting side's coordinates
+  auto map = make_return_map(config);
+  auto walker = make_walker(config);
+  const int N = map->dim();
+  const bool biped = map->model_type() == "biped3d";
+  auto one_step = [&](DisturbedWalker& w, const Eigen::VectorXd& x, const StepDisturbance* d, bool& fell) {
+    const StepSummary s = w.step(x, c.ref.side, d);
+    fell = s.outcome != Outcome::kWalking;
+    if (fell) return Eigen::VectorXd();
+    return biped ? w.mirror(s.x_plus) : s.x_plus;
+  };
+  bool fell = false;
+  const Eigen::VectorXd x1 = one_step(*walker, c.ref.x, nullptr, fell);
+  if (fell || (x1 - c.ref.x).lpNorm<Eigen::Infinity>() > 1e-6)
+    throw ConfigError("robustness.start: the Markov chain needs a gait whose single step maps the cycle onto itself "
+                      "(biped3d: a symmetric gait); |P(x*) - x*| = " +
+                      std::to_string(fell ? INFINITY : (x1 - c.ref.x).lpNorm<Eigen::Infinity>()));
+  const MapEvaluation seg = map->evaluate_segment(0, c.ref.x, true);
+  Eigen::MatrixXd A = seg.jacobian;
+  if (map->kind() == "stride") A = map->mirror_matrix() * A;
+  // input vector of a landing height
+  const double hb = 1e-6;
+  StepDisturbance dp, dm;
+  dp.ground_height = hb;
+  dm.ground_height = -hb;
+  const Eigen::VectorXd bh = (one_step(*walker, c.ref.x, &dp, fell) - one_step(*walker, c.ref.x, &dm, fell)) / (2 * hb);
+
+  // real eigenbasis sorted by decreasing modulus (complex pairs as real and imaginary parts)
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  std::vector<int> order(static_cast<size_t>(N));
+  for (int i = 0; i < N; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return std::abs(es.eigenvalues()[a]) > std::abs(es.eigenvalues()[b]); });
+  MeshGeometry geo;
+  geo.d = static_cast<int>(config.integer("robustness.mfpt.mesh_dims"));
+  geo.n = static_cast<int>(config.integer("robustness.mfpt.mesh"));
+  if (geo.n % 2 == 0) ++geo.n;  // a node on the cycle
+  geo.V.resize(N, N);
+  {
+    int col = 0;
+    std::vector<char> used(static_cast<size_t>(N), 0);
+    for (int k = 0; k < N && col < N; ++k) {
+      const int i = order[k];
+      if (used[i]) continue;
+      used[i] = 1;
+      const std::complex<double> lam = es.eigenvalues()[i];
+      const Eigen::VectorXcd v = es.eigenvectors().col(i);
+      if (std::abs(lam.imag()) > 1e-12 * std::max(1.0, std::abs(lam)) && col + 1 < N) {
+        geo.V.col(col++) = v.real();
+        geo.V.col(col++) = v.imag();
+        geo.multiplier_abs.push_back(std::abs(lam));
+        geo.multiplier_abs.push_back(std::abs(lam));
+        for (int m = 0; m < N; ++m)  // its conjugate
+          if (!used[m] && std::abs(es.eigenvalues()[m] - std::conj(lam)) < 1e-9 * std::max(1.0, std::abs(lam))) {
+            used[m] = 1;
+            break;
+          }
+      } else {
+        geo.V.col(col++) = v.real();
+        geo.multiplier_abs.push_back(std::abs(lam));
+      }
+    }
+  }
+  const bool complex_dominant = std::abs(es.eigenvalues()[order[0]].imag()) > 1e-12;
+  if (complex_dominant && geo.d == 1)
+    throw ConfigError("robustness.mfpt.mesh_dims: the dominant multiplier is complex; use 2");
+  geo.Vinv = geo.V.inverse();
+  // projector onto the modes left out of the mesh (along the mesh modes)
+  Eigen::MatrixXd off_mesh = Eigen::MatrixXd::Identity(N, N) -
+                             geo.V.leftCols(geo.d) * geo.Vinv.topRows(geo.d);
+  // linearised stationary covariance of the leading d coordinates: S = L S L^T + beta beta^T sd^2
+  const Eigen::MatrixXd L = geo.Vinv * A * geo.V;
+  const Eigen::VectorXd beta = geo.Vinv * bh;
+  Eigen::MatrixXd Ld = L.topLeftCorner(geo.d, geo.d);
+  Eigen::VectorXd bd = beta.head(geo.d);
+  MeasureResult r;
+  r.measure = "mfpt";
+  json per = json::array();
+  std::vector<json> all_records;
+  for (size_t ir = 0; ir < roughness.size(); ++ir) {
+    const double sd = roughness[ir];
+    // stationary spread (Lyapunov, by iteration: the leading block is stable)
+    Eigen::MatrixXd Sg = Eigen::MatrixXd::Zero(geo.d, geo.d);
+    for (int it = 0; it < 10000; ++it) {
+      const Eigen::MatrixXd next = Ld * Sg * Ld.transpose() + bd * bd.transpose() * sd * sd;
+      if ((next - Sg).norm() <= 1e-15 * next.norm()) break;
+      Sg = next;
+    }
+    geo.half.assign(static_cast<size_t>(geo.d), 0.0);
+    for (int k = 0; k < geo.d; ++k) geo.half[k] = sigmas * std::sqrt(std::max(Sg(k, k), 1e-300));
+    const std::vector<double> hq = terrain_nodes(sd, c.spec.terrain_uniform, Q);
+    const long nodes = geo.nodes();
+    DisturbanceSpec spec = c.spec;
+    spec.terrain_height_sd = sd;
+    char tag[32];
+    std::snprintf(tag, sizeof tag, "r%zu", ir);
+    // Markov transitions: one sample per (mesh node, previous terrain node, terrain node), and the
+    // start on the cycle (flat ground before it)
+    const MeshGeometry g = geo;
+    const Eigen::VectorXd xs = c.ref.x;
+    const int side = c.ref.side;
+    const Eigen::VectorXd off = off_mesh * bh;  // off-mesh part of the response to a unit landing height
+    const long QQ = long(Q) * Q, n_trans = nodes * QQ + Q;
+    json extra = {{"roughness", sd}, {"mesh", geo.n}, {"dims", geo.d}, {"nodes", Q}, {"sigmas", sigmas}};
+    const SweepResult markov = run_sweep(
+        n_trans,
+        [config, g, xs, side, hq, biped, off, nodes, QQ, Q]() -> SampleTask {
+          std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
+          return [w, g, xs, side, hq, biped, off, nodes, QQ, Q](long i) {
+            Eigen::VectorXd x = xs;
+            size_t q;
+            if (i < nodes * QQ) {
+              const long node = i / QQ;
+              const size_t qp = static_cast<size_t>((i / Q) % Q);
+              q = static_cast<size_t>(i % Q);
+              for (int k = 0; k < g.d; ++k) x += g.V.col(k) * g.coordinate(k, node);
+              x += off * hq[qp];
+            } else {
+              q = static_cast<size_t>(i - nodes * QQ);
+            }
+            StepDisturbance d;
+            d.ground_height = hq[q];
+            const StepSummary s = w->step(x, side, &d);
+            json rec;
+            if (s.outcome != Outcome::kWalking) {
+              rec["fall"] = outcome_name(s.outcome);
+              return rec;
+            }
+            const Eigen::VectorXd xn = biped ? w->mirror(s.x_plus) : s.x_plus;
+            const Eigen::VectorXd sc = g.Vinv * (xn - xs);
+            rec["s"] = std::vector<double>(sc.data(), sc.data() + g.d);
+            return rec;
+          };
+        },
+        stage_options(base, "mfpt", std::string("markov_") + tag, config, extra));
+    // Monte Carlo
+    const long steps_cap = max_steps;
+    const Context cc = c;
+    const SweepResult mc = run_sweep(
+        samples,
+        [config, cc, spec, steps_cap]() -> SampleTask {
+          std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
+          return [w, cc, spec, steps_cap](long i) {
+            SampleDisturbances sdist(spec, static_cast<std::uint64_t>(i));
+            const WalkOutcome o = w->walk(cc.ref.x, cc.ref.side, steps_cap, [&](long k) { return &sdist.step(k); });
+            return json{{"sample", i}, {"steps", o.steps_completed}, {"outcome", outcome_name(o.outcome)},
+                        {"fell", o.outcome != Outcome::kWalking}};
+          };
+        },
+        stage_options(base, "mfpt", std::string("mc_") + tag, config, {{"roughness", sd}, {"max_steps", steps_cap}}));
+    r.complete = r.complete && markov.complete && mc.complete;
+    r.computed += markov.computed + mc.computed;
+    r.resumed += markov.resumed + mc.resumed;
+    json entry = {{"roughness", sd}};
+    if (markov.complete) {
+      // chain states (node, previous terrain node): index node * Q + qp; T over them, fall absorbing
+      const long states = nodes * Q;
+      std::vector<Eigen::Triplet<double>> trip;
+      Eigen::VectorXd walk_on = Eigen::VectorXd::Zero(states);  // T 1: probability of not falling
+      long falls = 0, clamped = 0;
+      double start_walk = 0.0;
+      std::vector<std::pair<long, double>> start_to;  // the start's transitions
+      for (long i = 0; i < n_trans; ++i) {
+        const json& rec = markov.records[i];
+        const bool from_start = i >= nodes * QQ;
+        const long row = from_start ? -1 : i / Q;  // (node * Q + qp)
+        const long q = from_start ? i - nodes * QQ : i % Q;
+        if (rec.contains("fall")) {
+          ++falls;
+          continue;
+        }
+        const std::vector<double> sv = rec["s"].get<std::vector<double>>();
+        long idx[2] = {0, 0};
+        double frac[2] = {0.0, 0.0};
+        for (int k = 0; k < geo.d; ++k) {
+          double u = (sv[k] + geo.half[k]) / (2.0 * geo.half[k]) * (geo.n - 1);
+          if (u < 0.0 || u > geo.n - 1) ++clamped;
+          u = std::clamp(u, 0.0, double(geo.n - 1) - 1e-12);
+          idx[k] = static_cast<long>(std::floor(u));
+          frac[k] = u - double(idx[k]);
+        }
+        const double p = 1.0 / Q;
+        auto add = [&](long node, double wgt) {
+          const long col = node * Q + q;
+          if (from_start) {
+            start_to.emplace_back(col, p * wgt);
+          } else {
+            trip.emplace_back(row, col, p * wgt);
+          }
+        };
+        if (from_start) {
+          start_walk += p;
+        } else {
+          walk_on[row] += p;
+        }
+        if (geo.d == 1) {
+          add(idx[0], 1 - frac[0]);
+          add(idx[0] + 1, frac[0]);
+        } else {
+          for (int a2 = 0; a2 < 2; ++a2)
+            for (int b2 = 0; b2 < 2; ++b2)
+              add((idx[1] + b2) * geo.n + idx[0] + a2, (a2 ? frac[0] : 1 - frac[0]) * (b2 ? frac[1] : 1 - frac[1]));
+        }
+      }
+      Eigen::SparseMatrix<double> T(states, states), I(states, states);
+      T.setFromTriplets(trip.begin(), trip.end());
+      I.setIdentity();
+      const Eigen::SparseMatrix<double> M = I - T;
+      Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(M);
+      const Eigen::VectorXd m = lu.solve(walk_on);  // expected steps walked from each state
+      double m_start = start_walk;
+      for (const auto& [col, wgt] : start_to) m_start += wgt * m[col];
+      entry["markov"] = m_start;
+      entry["markov_states"] = states;
+      entry["markov_fall_transitions"] = falls;
+      entry["markov_clamped"] = clamped;
+      entry["mesh_half_widths"] = geo.half;
+    }
+    if (mc.complete) {
+      long F = 0, C = 0;
+      double sum = 0.0, sum2 = 0.0;
+      for (const json& rec : mc.records) {
+        const long s = rec["steps"].get<long>();
+        F += rec["fell"].get<bool>();
+        C += s;
+        sum += double(s);
+        sum2 += double(s) * double(s);
+      }
+      const double n = double(samples), mean = sum / n;
+      const double z = normal_quantile(0.5 + 0.5 * confidence);
+      entry["mc_samples"] = samples;
+      entry["mc_falls"] = F;
+      entry["mc_censored"] = samples - F;
+      if (F == samples) {
+        const double sdev = std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1)));
+        entry["monte_carlo"] = mean;
+        entry["ci"] = {mean - z * sdev / std::sqrt(n), mean + z * sdev / std::sqrt(n)};
+        entry["ci_method"] = "normal approximation of the mean";
+      } else if (F > 0) {
+        const double a = 1.0 - confidence;
+        const double Flo = 0.5 * chi2_quantile(a / 2, 2.0 * F), Fhi = 0.5 * chi2_quantile(1 - a / 2, 2.0 * F + 2);
+        entry["monte_carlo"] = double(C) / double(F);
+        entry["ci"] = {double(C) / Fhi, double(C) / Flo};
+        entry["ci_method"] = "geometric MLE with censoring, Poisson bounds on the number of falls";
+      } else {
+        entry["monte_carlo"] = json();
+        entry["ci"] = {double(C), json()};
+        entry["ci_method"] = "no falls: only a lower bound";
+      }
+      if (entry.contains("markov") && !entry["monte_carlo"].is_null())
+        entry["markov_within_ci"] = entry["markov"].get<double>() >= entry["ci"][0].get<double>() &&
+                                    (entry["ci"][1].is_null() || entry["markov"].get<double>() <= entry["ci"][1].get<double>());
+      for (const json& rec : mc.records) {
+        json x = rec;
+        x["roughness"] = sd;
+        all_records.push_back(x);
+      }
+    }
+    per.push_back(entry);
+  }
+  r.records = all_records;
+  r.csv_columns = {"roughness", "sample", "steps", "outcome", "fell"};
+  r.summary["reference"] = reference_json(c);
+  r.summary["results"] = per;
+  r.summary["mesh_dims"] = geo.d;
+  r.summary["mesh"] = geo.n;
+  r.summary["terrain_nodes"] = Q;
+  r.summary["confidence"] = confidence;
+  r.summary["eigen_moduli"] = geo.multiplier_abs;
+  r.summary["input_vector"] = std::vector<double>(bh.data(), bh.data() + bh.size());
+  return r;
+}
+
+}  // namespace stridemap::robustness_detail

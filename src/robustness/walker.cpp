@@ -1,0 +1,141 @@
+// DisturbedWalker for each model, and the reference gait (limit cycle and its orbit).
+#include "stridemap/robustness/walker.hpp"
+
+#include <stdexcept>
+
+#include "stridemap/config/scenario.hpp"
+#include "stridemap/fixedpoint/fixed_point.hpp"
+#include "stridemap/floquet/floquet.hpp"
+#include "stridemap/hybrid/simulator.hpp"
+
+namespace stridemap {
+
+namespace {
+
+template <class System>
+class ConcreteWalker final : public DisturbedWalker {
+ public:
+  static constexpr int N = System::N;
+  using State = Eigen::Matrix<double, N, 1>;
+
+  explicit ConcreteWalker(const Scenario& sc)
+      : sc_(sc), sim_(std::make_unique<HybridSimulator<System>>(std::get<System>(sc.system), sc.integrator)) {}
+
+  int dim() const override { return N; }
+  std::string model_type() const override { return sc_.model_type; }
+  std::vector<std::string> coordinate_names() const override { return System::coordinate_names(); }
+  int initial_side() const override { return sc_.mode0.side; }
+  Eigen::VectorXd initial_state() const override { return sc_.x0; }
+  Eigen::VectorXd mirror(const Eigen::VectorXd& x) const override { return System::mirror(State(x)); }
+  void set_integrator(const IntegratorOptions& opt) override {
+    sc_.integrator = opt;
+    sim_ = std::make_unique<HybridSimulator<System>>(std::get<System>(sc_.system), opt);
+  }
+
+  StepSummary step(const Eigen::VectorXd& x, int side, const StepDisturbance* d) override {
+    Mode m = sc_.mode0;
+    m.side = side;
+    const StepResult<N> r = sim_->step(State(x), m, false, nullptr, d);
+    StepSummary s;
+    s.outcome = r.outcome;
+    s.detail = r.detail;
+    s.side = r.mode_start.side;
+    s.duration = r.duration;
+    s.step_length = r.step_length;
+    s.lock_time = r.lock_time;
+    s.legs_pass_time = r.arm_time;
+    s.ef_denominator_crossings = r.counter_crossings;
+    s.events = r.events;
+    s.x_start = r.x_start;
+    s.x_minus = r.x_minus;
+    s.x_plus = r.outcome == Outcome::kWalking ? Eigen::VectorXd(r.x_plus) : Eigen::VectorXd();
+    s.impulse = r.impulse;
+    s.kinetic_energy_loss = r.kinetic_energy_loss;
+    return s;
+  }
+
+ private:
+  Scenario sc_;
+  std::unique_ptr<HybridSimulator<System>> sim_;
+};
+
+}  // namespace
+
+WalkOutcome DisturbedWalker::walk(const Eigen::VectorXd& x0, int side0, long n, const DisturbanceFn& disturbance,
+                                  const StepFn& on_step) {
+  WalkOutcome w;
+  Eigen::VectorXd x = x0;
+  int side = side0;
+  const bool biped = model_type() == "biped3d";
+  for (long k = 0; k < n; ++k) {
+    const StepDisturbance* d = disturbance ? disturbance(k) : nullptr;
+    const StepSummary s = step(x, side, d);
+    const bool go_on = on_step ? on_step(k, s) : true;
+    if (s.outcome != Outcome::kWalking) {
+      w.outcome = s.outcome;
+      w.detail = s.detail;
+      break;
+    }
+    ++w.steps_completed;
+    x = s.x_plus;
+    if (biped) side = -side;  // heel strike switches the support leg
+    if (!go_on) break;
+  }
+  w.x_last = x;
+  w.side_last = side;
+  return w;
+}
+
+std::unique_ptr<DisturbedWalker> make_walker(const Config& config) {
+  const Scenario sc = build_scenario(config);
+  if (sc.model_type == "biped3d") return std::make_unique<ConcreteWalker<Biped3dSystem>>(sc);
+  if (sc.model_type == "compass_gait") return std::make_unique<ConcreteWalker<CompassGaitSystem>>(sc);
+  return std::make_unique<ConcreteWalker<SimplestWalkerSystem>>(sc);
+}
+
+double GaitReference::distance(long k, const Eigen::VectorXd& x) const {
+  const Eigen::VectorXd& o = orbit[static_cast<size_t>(k) % orbit.size()];
+  return (x - o).lpNorm<Eigen::Infinity>();
+}
+
+GaitReference find_gait_reference(const Config& config, bool need_cycle) {
+  GaitReference g;
+  auto walker = make_walker(config);
+  g.x = walker->initial_state();
+  g.side = walker->initial_side();
+  auto map = make_return_map(config);
+  if (need_cycle) {
+    const FixedPointResult fp = find_fixed_point(*map, map->initial_state());
+    if (!fp.converged)
+      throw std::runtime_error("no limit cycle found from initial.q, initial.qd (" + fp.reason +
+                               "); set robustness.start=initial to walk from the initial state");
+    g.on_cycle = true;
+    g.x = fp.x;
+    g.fixed_point_residual = fp.residual;
+    const FloquetResult fl = floquet_multipliers(fp.at.jacobian, map->structural_zero_count(fp.at));
+    for (const Multiplier& m : fl.multipliers) g.multipliers.push_back(m.value);
+    g.spectral_radius = fl.spectral_radius;
+  }
+  // One period of walking (unmirrored): the map's steps, twice for biped3d's step map (its mirror
+  // hides the alternation of the support side).
+  int period = map->steps_per_evaluation();
+  if (map->model_type() == "biped3d" && map->kind() == "step") period *= 2;
+  Eigen::VectorXd x = g.x;
+  int side = g.side;
+  for (int k = 0; k < period; ++k) {
+    const StepSummary s = walker->step(x, side, nullptr);
+    if (s.outcome != Outcome::kWalking)
+      throw std::runtime_error(std::string("the reference gait falls at step ") + std::to_string(k + 1) + ": " +
+                               outcome_name(s.outcome) + " (" + s.detail + ")");
+    x = s.x_plus;
+    if (map->model_type() == "biped3d") side = -side;
+    g.orbit.push_back(x);
+    g.orbit_sides.push_back(side);
+    g.step_times.push_back(s.duration);
+    g.step_lengths.push_back(s.step_length);
+    g.step_time += s.duration / period;
+  }
+  return g;
+}
+
+}  // namespace stridemap
