@@ -31,6 +31,8 @@ std::vector<double> parse_vector(const std::string& option, const std::string& t
 
 // Writes `content` to `path` atomically.
 void write_file_atomic(const std::string& path, const std::string& content);
+// Runs analysis/SCRIPT DIR with Debian's python3 (matplotlib); a failure is reported, not fatal.
+void plot_with_script(const std::string& script, const std::string& dir);
 // Creates the directory (and parents) if needed.
 void ensure_directory(const std::string& dir);
 

@@ -21,11 +21,13 @@ Progress terminal_progress(const char* what) {
   };
 }
 
-void plot(const std::string& script, const std::string& dir) {
-  const std::string cmd = "/usr/bin/python3 " + std::string(STRIDEMAP_ANALYSIS_DIR) + "/" + script + " " + dir;
+void plot(const std::string& script, const std::string& dir) { plot_with_script(script, dir); }
+}  // namespace
+
+void plot_with_script(const std::string& script, const std::string& dir) {
+  const std::string cmd = "/usr/bin/python3 " + std::string(STRIDEMAP_ANALYSIS_DIR) + "/" + script + " '" + dir + "'";
   if (std::system(cmd.c_str()) != 0) std::cerr << "stridemap: plotting failed: " << cmd << "\n";
 }
-}  // namespace
 
 int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, const std::string& out_dir,
                       bool want_plot) {

@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
   cont->add_option("--out", co_out, "directory for branch.csv, branch.json, bifurcations.json (resumable)");
   cont->add_option("--step", co_step, "first arclength step, the range |to - from| counting 1 (default 0.01; adapts in [1e-6, 10] x)");
   cont->add_flag("--switch-pd", co_switch, "at the first period doubling, also continue the period-2 branch");
+  bool co_plot = false;
+  cont->add_flag("--plot", co_plot, "also draw DIR/branch.png/.svg and multipliers.png/.svg (analysis/plot_branch.py)");
 
   CommonOptions rb_o;
   std::string rb_measure, rb_out;
@@ -128,7 +130,12 @@ int main(int argc, char** argv) {
     if (*orbit) return run_orbit_diagram(od_o, od, od_out, od_plot);
     if (*smap) return run_stability_map(sm_o, sm_x, sm_y, sm_threads, sm_out, sm_plot);
     if (*design) return run_design(de_o, free_keys, targets, guess_sim);
-    if (*cont) return run_continue(co_o, co_key, co_from, co_to, co_max_points, co_out, co_step, co_switch);
+    if (*cont) {
+      if (co_plot && co_out.empty()) throw ConfigError("--plot: needs --out DIR");
+      const int rc = run_continue(co_o, co_key, co_from, co_to, co_max_points, co_out, co_step, co_switch);
+      if (rc == 0 && co_plot) plot_with_script("plot_branch.py", co_out);
+      return rc;
+    }
     if (*analyze) return run_analyze(an_o, md_path, method);
     if (*model) return run_model(model_o, q, qd, side);
     if (*impact) return run_impact(impact_o, q, qd, side, inverse);

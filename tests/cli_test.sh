@@ -26,7 +26,7 @@ if missing:
 PY
 }
 
-for sub in "" simulate model impact analyze design keys; do
+for sub in "" simulate model impact analyze design keys continue orbit-diagram stability-map; do
   expect_code 0 "help $sub" "$bin" $sub --help
 done
 
@@ -76,6 +76,20 @@ expect_code 2 "unknown subcommand option" "$bin" simulate "$data/compass_gait.ya
 expect_code 0 "design" "$bin" design "$data/controlled_spline.yaml" --free control.energy_feedback.E0 --target step_time=0.725 --set control.energy_feedback.E0=150.2 --json
 /usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/out')); sys.exit(0 if d['converged'] and abs(d['parameters']['control.energy_feedback.E0']-150.348628452)<1e-4 else 1)" \
   && ok || bad "design did not recover E0"
+
+# continue: bad key exits 2 and writes nothing; an interrupted (max-points) run resumed gives the same branch
+expect_code 2 "continue bad key" "$bin" continue "$data/compass_gait.yaml" --param ground.slop --to 0.09 --out "$tmp/c0"
+expect_err "ground.slope" "continue suggestion"; [ ! -e "$tmp/c0" ] && ok || bad "continue wrote despite bad key"
+expect_code 0 "continue straight" "$bin" continue "$data/compass_gait.yaml" --param ground.slope --to 0.07 --out "$tmp/c1"
+expect_code 0 "continue part" "$bin" continue "$data/compass_gait.yaml" --param ground.slope --to 0.07 --max-points 4 --out "$tmp/c2"
+expect_code 0 "continue resume" "$bin" continue "$data/compass_gait.yaml" --param ground.slope --to 0.07 --out "$tmp/c2"
+cmp -s "$tmp/c1/branch.csv" "$tmp/c2/branch.csv" && ok || bad "resumed branch differs from the uninterrupted one"
+expect_code 2 "orbit-diagram bad key" "$bin" orbit-diagram "$data/compass_gait.yaml" --param ground.slop --from 0 --to 0.1 --out "$tmp/o0"
+[ ! -e "$tmp/o0" ] && ok || bad "orbit-diagram wrote despite bad key"
+expect_code 2 "stability-map bad axis" "$bin" stability-map "$data/compass_gait.yaml" --x ground.slope:0:0.1 --y model.a:0.4:0.6:2
+expect_code 0 "stability-map" "$bin" stability-map "$data/compass_gait.yaml" --x ground.slope:0.03:0.05:2 --y model.hip_mass:8:10:2 --json
+/usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/out')); sys.exit(0 if len(d['cells'])==4 and all(c['outcome']=='stable' for c in d['cells']) else 1)" \
+  && ok || bad "stability-map cells"
 
 echo "$passes passed, $fails failed"
 [ "$fails" = 0 ]

@@ -6,7 +6,11 @@ bin="$1"; src="$2"; tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 /usr/bin/python3 "$src/analysis/plot_phase.py" "$tmp/sim" >/dev/null
 "$bin" analyze "$src/data/compass_gait.yaml" --json > "$tmp/report.json"
 /usr/bin/python3 "$src/analysis/plot_multipliers.py" "$tmp/report.json" >/dev/null
-for f in sim/trajectory_phase.png sim/trajectory_torques.svg report_multipliers.png; do
+"$bin" continue "$src/data/compass_gait.yaml" --param ground.slope --to 0.08 --switch-pd --out "$tmp/cont" --plot >/dev/null
+"$bin" orbit-diagram "$src/data/compass_gait.yaml" --param ground.slope --from 0.07 --to 0.09 --n 9 --out "$tmp/orbit" --plot >/dev/null
+"$bin" stability-map "$src/data/compass_gait.yaml" --x ground.slope:0.03:0.09:4 --y model.hip_mass:5:15:3 --out "$tmp/smap" --plot >/dev/null
+for f in sim/trajectory_phase.png sim/trajectory_torques.svg report_multipliers.png cont/branch.png cont/multipliers.svg \
+         orbit/orbit_diagram.png smap/stability_map.png; do
   [ -s "$tmp/$f" ] || { echo "missing $f"; exit 1; }
 done
-echo "3 passed, 0 failed"
+echo "7 passed, 0 failed"
