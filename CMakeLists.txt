@@ -45,6 +45,7 @@ add_library(stridemap
   src/robustness/gsn.cpp
   src/robustness/mfpt.cpp
   src/diagrams/diagrams.cpp
+  src/diagrams/bifurcation_curves.cpp
   src/continuation/parametric_map.cpp
   src/continuation/branch.cpp
   src/continuation/continuation.cpp

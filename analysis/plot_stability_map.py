@@ -4,6 +4,9 @@
 Usage: /usr/bin/python3 analysis/plot_stability_map.py DIR
 Writes DIR/stability_map.png/.svg: the spectral radius of the limit cycle in each cell (stable cells
 below 1 in blue, unstable above 1 in red), cells with no cycle hatched grey, falls black.
+With DIR/boundaries.json (`stability-map ... --boundaries`) the bifurcation curves are drawn over the
+grid: fold green, period doubling red, Neimark-Sacker purple (branch points olive, event-sequence changes
+grey dashed), with a legend.
 """
 import json
 import os
@@ -15,6 +18,38 @@ matplotlib.use("Agg")
 import matplotlib.colors as mcolors  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+
+CURVE_STYLE = {
+    "fold": dict(color="tab:green", ls="-", label="fold"),
+    "period_doubling": dict(color="red", ls="-", label="period doubling"),
+    "neimark_sacker": dict(color="purple", ls="-", label="Neimark-Sacker"),
+    "branch_point": dict(color="olive", ls="-", label="branch point"),
+    "event_sequence_changed": dict(color="dimgrey", ls="--", label="event sequence change"),
+}
+
+
+def draw_boundaries(ax, d, m):
+    """The curves of DIR/boundaries.json (if it exists and belongs to this map), with a legend."""
+    path = os.path.join(d, "boundaries.json")
+    if not os.path.exists(path):
+        return
+    with open(path) as f:
+        b = json.load(f)
+    if b.get("x") != m["x"] or b.get("y") != m["y"]:
+        print(f"{path}: curves over ({b.get('x')}, {b.get('y')}), not this map's axes; not drawn")
+        return
+    labelled = set()
+    for c in b["curves"]:
+        st = CURVE_STYLE.get(c["type"], dict(color="k", ls=":", label=c["type"]))
+        xs = [p["x"] for p in c["points"]]
+        ys = [p["y"] for p in c["points"]]
+        label = st["label"] if c["type"] not in labelled else None
+        labelled.add(c["type"])
+        ax.plot(xs, ys, ls=st["ls"], color=st["color"], lw=2.2, marker="o", ms=5, mec="white", mew=0.8,
+                label=label, zorder=5)
+    if labelled:
+        ax.legend(loc="best", fontsize=8, framealpha=0.85)
 
 
 def main():
@@ -50,6 +85,7 @@ def main():
                 ax.plot(x, y, "k." if kind[j, i] == 3 else "x", color="k" if kind[j, i] == 3 else "grey")
     if np.isfinite(rho).sum() > 3 and nx > 1 and ny > 1:
         ax.contour(np.array(xs), np.array(ys), rho, levels=[1.0], colors="k", linewidths=1.2)
+    draw_boundaries(ax, d, m)
     ax.set_xlabel(m["x"])
     ax.set_ylabel(m["y"])
     ax.set_title("stability map: rho < 1 stable (blue); x no cycle; . falls; line rho = 1", fontsize=9)

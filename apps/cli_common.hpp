@@ -48,6 +48,6 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
 int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, const std::string& out_dir,
                       bool plot);
 int run_stability_map(const CommonOptions& o, const std::string& x, const std::string& y, int threads,
-                      const std::string& out_dir, bool plot);
+                      const std::string& out_dir, bool plot, bool boundaries = false);
 
 }  // namespace stridemap::cli

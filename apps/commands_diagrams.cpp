@@ -8,6 +8,8 @@
 #include <thread>
 
 #include "cli_common.hpp"
+#include "stridemap/continuation/parametric_map.hpp"
+#include "stridemap/diagrams/bifurcation_curves.hpp"
 #include "stridemap/diagrams/diagrams.hpp"
 
 namespace stridemap::cli {
@@ -68,12 +70,22 @@ int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, co
 }
 
 int run_stability_map(const CommonOptions& o, const std::string& xs, const std::string& ys, int threads,
-                      const std::string& out_dir, bool want_plot) {
+                      const std::string& out_dir, bool want_plot, bool boundaries) {
   const Config c = load_config(o);
   const GridAxis ax = parse_grid_axis("--x", xs), ay = parse_grid_axis("--y", ys);
   if (want_plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
+  if (boundaries) {  // the curves continue in the x key: checked before the grid is computed
+    try {
+      check_continuation_key(ax.key);
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string("--boundaries: --x ") + e.what());
+    }
+    if (ax.n < 2 || ax.from == ax.to) throw ConfigError("--boundaries: --x needs FROM != TO and N >= 2");
+  }
   if (threads <= 0) threads = std::max(1u, std::thread::hardware_concurrency());
   const auto cells = stability_map(c, ax, ay, threads, terminal_progress("stability map"));
+  BifurcationCurves curves;
+  if (boundaries) curves = bifurcation_curves(c, ax, ay, cells, threads, {}, terminal_progress("boundaries (rows)"));
   std::ostringstream csv;
   csv.precision(12);
   csv << ax.key << "," << ay.key << ",outcome,spectral_radius,period\n";
@@ -88,9 +100,17 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
     ensure_directory(out_dir);
     write_file_atomic(out_dir + "/stability_map.csv", csv.str());
     write_file_atomic(out_dir + "/stability_map.json", report.dump(2) + "\n");
+    if (boundaries) {
+      write_file_atomic(out_dir + "/boundaries.json", bifurcation_curves_to_json(curves).dump(2) + "\n");
+      write_file_atomic(out_dir + "/boundaries.csv", bifurcation_curves_csv(curves));
+    } else {  // curves of an earlier map in this directory would be drawn over this one
+      std::remove((out_dir + "/boundaries.json").c_str());
+      std::remove((out_dir + "/boundaries.csv").c_str());
+    }
     if (want_plot) plot("plot_stability_map.py", out_dir);
   }
   if (o.json) {
+    if (boundaries) report["boundaries"] = bifurcation_curves_to_json(curves);
     std::cout << report.dump(2) << "\n";
   } else {
     std::map<std::string, int> count;
@@ -108,6 +128,9 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
       std::printf("\n");
     }
     std::printf("  S stable, u unstable cycle, . no cycle found, x falls; x from %g to %g\n", ax.from, ax.to);
+    if (boundaries) std::cout << bifurcation_curves_summary(curves);
+    if (boundaries && !out_dir.empty())
+      std::cout << "wrote " << out_dir << "/boundaries.json, boundaries.csv\n";
   }
   return 0;
 }

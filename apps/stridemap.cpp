@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   CommonOptions sm_o;
   std::string sm_x, sm_y, sm_out;
   int sm_threads = 0;
-  bool sm_plot = false;
+  bool sm_plot = false, sm_boundaries = false;
   auto* smap = app.add_subcommand("stability-map", "outcome, spectral radius and period on a grid of two parameters");
   add_common(smap, sm_o);
   smap->add_option("--x", sm_x, "KEY:FROM:TO:N")->required();
@@ -84,6 +84,9 @@ int main(int argc, char** argv) {
   smap->add_option("--threads", sm_threads, "worker threads (default: all cores); results do not depend on it");
   smap->add_option("--out", sm_out, "output directory for stability_map.csv, stability_map.json");
   smap->add_flag("--plot", sm_plot, "also draw DIR/stability_map.png/.svg (analysis/plot_stability_map.py)");
+  smap->add_flag("--boundaries", sm_boundaries,
+                 "also trace the fold / period-doubling / Neimark-Sacker curves (each row continued in the x key; "
+                 "DIR/boundaries.json, boundaries.csv; drawn by --plot)");
 
   CommonOptions co_o;
   std::string co_key, co_out;
@@ -128,7 +131,7 @@ int main(int argc, char** argv) {
     if (*sim) return run_simulate(sim_o, steps, out_dir);
     if (*robust) return run_robustness(rb_o, rb_measure, rb_out, rb_threads);
     if (*orbit) return run_orbit_diagram(od_o, od, od_out, od_plot);
-    if (*smap) return run_stability_map(sm_o, sm_x, sm_y, sm_threads, sm_out, sm_plot);
+    if (*smap) return run_stability_map(sm_o, sm_x, sm_y, sm_threads, sm_out, sm_plot, sm_boundaries);
     if (*design) return run_design(de_o, free_keys, targets, guess_sim);
     if (*cont) {
       if (co_plot && co_out.empty()) throw ConfigError("--plot: needs --out DIR");

@@ -91,5 +91,9 @@ expect_code 0 "stability-map" "$bin" stability-map "$data/compass_gait.yaml" --x
 /usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/out')); sys.exit(0 if len(d['cells'])==4 and all(c['outcome']=='stable' for c in d['cells']) else 1)" \
   && ok || bad "stability-map cells"
 
+expect_code 0 "stability-map --boundaries" "$bin" stability-map "$data/compass_gait.yaml" --x ground.slope:0.06:0.09:4 --y model.hip_mass:9:11:2 --boundaries --out "$tmp/sb"
+/usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/sb/boundaries.json')); sys.exit(0 if any(c.get('type')=='period_doubling' for c in d['curves']) else 1)" \
+  && ok || bad "no period-doubling curve in boundaries.json"
+
 echo "$passes passed, $fails failed"
 [ "$fails" = 0 ]

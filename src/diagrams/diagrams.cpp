@@ -121,7 +121,21 @@ StabilityCell solve_cell(ReturnMap& map, const GridAxis& ax, const GridAxis& ay,
       return c;
     }
   }
-  const FloquetResult f = floquet_multipliers(r.at.jacobian, map.structural_zero_count(r.at));
+  FloquetResult f = floquet_multipliers(r.at.jacobian, map.structural_zero_count(r.at));
+  if (!f.stable) {
+    // Gaits can coexist: the warm start may have carried an unstable gait into a cell where a stable
+    // one exists too. Also try the config's own initial state (the designed gait's basin); a stable
+    // cycle found there is the one reported. Deterministic: the same two guesses in the same order.
+    const FixedPointResult r2 = find_fixed_point(map, map.initial_state());
+    if (r2.converged) {
+      const FloquetResult f2 = floquet_multipliers(r2.at.jacobian, map.structural_zero_count(r2.at));
+      if (f2.stable) {
+        r = r2;
+        f = f2;
+        c.detail = "stable gait found from the config's initial state (the warm start found an unstable one)";
+      }
+    }
+  }
   c.outcome = f.stable ? "stable" : "unstable";
   c.spectral_radius = f.spectral_radius;
   c.period = r.at.time;

@@ -75,7 +75,8 @@ double chi2_quantile(double p, double k) {
 
 struct MeshGeometry {
   int d = 1, n = 61;
-  Eigen::MatrixXd V, Vinv;     // real eigenbasis of the one-step Jacobian, columns; first d: the mesh
+  Eigen::MatrixXd V;           // N x d: the mesh directions
+  Eigen::MatrixXd R;           // d x N: mesh coordinates of a state offset (spectral projection)
   std::vector<double> half;    // mesh half-widths per dimension
   std::vector<double> multiplier_abs;
   long nodes() const { return d == 1 ? n : long(n) * n; }
@@ -106,6 +107,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
   const double confidence = config.number("robustness.mfpt.confidence");
   const int Q = static_cast<int>(config.integer("robustness.mfpt.terrain_nodes"));
   const double sigmas = config.number("robustness.mfpt.mesh_sigmas");
+  const bool outside_is_fall = getenv("MFPT_CLAMP") == nullptr;
 
   // one-step map at the cycle, in the starting side's coordinates
   auto map = make_return_map(config);
@@ -134,53 +136,51 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
   dm.ground_height = -hb;
   const Eigen::VectorXd bh = (one_step(*walker, c.ref.x, &dp, fell) - one_step(*walker, c.ref.x, &dm, fell)) / (2 * hb);
 
-  // real eigenbasis sorted by decreasing modulus (complex pairs as real and imaginary parts)
-  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
-  std::vector<int> order(static_cast<size_t>(N));
-  for (int i = 0; i < N; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return std::abs(es.eigenvalues()[a]) > std::abs(es.eigenvalues()[b]); });
+  // Mesh coordinates: the spectral projection onto the dominant mode (a real multiplier: one
+  // coordinate; a complex pair: two, along the real and imaginary parts of its eigenvector), from
+  // the left eigenvectors. Not from the inverse of the whole eigenvector matrix: the structural zero
+  // multipliers can be defective (simplest walker: a double zero), making that inverse meaningless.
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A), esl(A.transpose());
+  int dom = 0;
+  for (int i = 1; i < N; ++i)
+    if (std::abs(es.eigenvalues()[i]) > std::abs(es.eigenvalues()[dom]) + 1e-12 ||
+        (std::abs(std::abs(es.eigenvalues()[i]) - std::abs(es.eigenvalues()[dom])) <= 1e-12 &&
+         es.eigenvalues()[i].imag() > es.eigenvalues()[dom].imag()))
+      dom = i;
+  const std::complex<double> lam = es.eigenvalues()[dom];
+  const bool complex_dominant = std::abs(lam.imag()) > 1e-9 * std::max(1.0, std::abs(lam));
   MeshGeometry geo;
   geo.d = static_cast<int>(config.integer("robustness.mfpt.mesh_dims"));
   geo.n = static_cast<int>(config.integer("robustness.mfpt.mesh"));
   if (geo.n % 2 == 0) ++geo.n;  // a node on the cycle
-  geo.V.resize(N, N);
-  {
-    int col = 0;
-    std::vector<char> used(static_cast<size_t>(N), 0);
-    for (int k = 0; k < N && col < N; ++k) {
-      const int i = order[k];
-      if (used[i]) continue;
-      used[i] = 1;
-      const std::complex<double> lam = es.eigenvalues()[i];
-      const Eigen::VectorXcd v = es.eigenvectors().col(i);
-      if (std::abs(lam.imag()) > 1e-12 * std::max(1.0, std::abs(lam)) && col + 1 < N) {
-        geo.V.col(col++) = v.real();
-        geo.V.col(col++) = v.imag();
-        geo.multiplier_abs.push_back(std::abs(lam));
-        geo.multiplier_abs.push_back(std::abs(lam));
-        for (int m = 0; m < N; ++m)  // its conjugate
-          if (!used[m] && std::abs(es.eigenvalues()[m] - std::conj(lam)) < 1e-9 * std::max(1.0, std::abs(lam))) {
-            used[m] = 1;
-            break;
-          }
-      } else {
-        geo.V.col(col++) = v.real();
-        geo.multiplier_abs.push_back(std::abs(lam));
-      }
-    }
-  }
-  const bool complex_dominant = std::abs(es.eigenvalues()[order[0]].imag()) > 1e-12;
   if (complex_dominant && geo.d == 1)
     throw ConfigError("robustness.mfpt.mesh_dims: the dominant multiplier is complex; use 2");
-  geo.Vinv = geo.V.inverse();
+  if (!complex_dominant && geo.d == 2)
+    throw ConfigError("robustness.mfpt.mesh_dims: the dominant multiplier is real; use 1");
+  int left = 0;  // the left eigenvector: A^T w = conj(lambda) w
+  for (int i = 1; i < N; ++i)
+    if (std::abs(esl.eigenvalues()[i] - std::conj(lam)) < std::abs(esl.eigenvalues()[left] - std::conj(lam))) left = i;
+  const Eigen::VectorXcd v = es.eigenvectors().col(dom);
+  Eigen::VectorXcd w = esl.eigenvectors().col(left);
+  w /= std::conj(w.dot(v));  // w^H v = 1 (Eigen's dot conjugates its first argument)
+  geo.V.resize(N, geo.d);
+  geo.R.resize(geo.d, N);
+  if (complex_dominant) {  // x - x* = 2 Re(c v), c = w^H (x - x*): coordinates a = 2 Re c, b = -2 Im c
+    geo.V.col(0) = v.real();
+    geo.V.col(1) = v.imag();
+    geo.R.row(0) = 2.0 * w.real().transpose();
+    geo.R.row(1) = 2.0 * w.imag().transpose();
+  } else {
+    geo.V.col(0) = v.real();
+    geo.R.row(0) = w.real().transpose() / w.real().dot(v.real());
+  }
+  for (int i = 0; i < N; ++i) geo.multiplier_abs.push_back(std::abs(es.eigenvalues()[i]));
+  std::sort(geo.multiplier_abs.rbegin(), geo.multiplier_abs.rend());
   // projector onto the modes left out of the mesh (along the mesh modes)
-  Eigen::MatrixXd off_mesh = Eigen::MatrixXd::Identity(N, N) -
-                             geo.V.leftCols(geo.d) * geo.Vinv.topRows(geo.d);
-  // linearised stationary covariance of the leading d coordinates: S = L S L^T + beta beta^T sd^2
-  const Eigen::MatrixXd L = geo.Vinv * A * geo.V;
-  const Eigen::VectorXd beta = geo.Vinv * bh;
-  Eigen::MatrixXd Ld = L.topLeftCorner(geo.d, geo.d);
-  Eigen::VectorXd bd = beta.head(geo.d);
+  const Eigen::MatrixXd off_mesh = Eigen::MatrixXd::Identity(N, N) - geo.V * geo.R;
+  // linearised stationary covariance of the mesh coordinates: S = L S L^T + beta beta^T sd^2
+  const Eigen::MatrixXd Ld = geo.R * A * geo.V;
+  const Eigen::VectorXd bd = geo.R * bh;
   MeasureResult r;
   r.measure = "mfpt";
   json per = json::array();
@@ -235,7 +235,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
               return rec;
             }
             const Eigen::VectorXd xn = biped ? w->mirror(s.x_plus) : s.x_plus;
-            const Eigen::VectorXd sc = g.Vinv * (xn - xs);
+            const Eigen::VectorXd sc = g.R * (xn - xs);
             rec["s"] = std::vector<double>(sc.data(), sc.data() + g.d);
             return rec;
           };
@@ -280,12 +280,20 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
         const std::vector<double> sv = rec["s"].get<std::vector<double>>();
         long idx[2] = {0, 0};
         double frac[2] = {0.0, 0.0};
+        bool outside = false;
         for (int k = 0; k < geo.d; ++k) {
           double u = (sv[k] + geo.half[k]) / (2.0 * geo.half[k]) * (geo.n - 1);
-          if (u < 0.0 || u > geo.n - 1) ++clamped;
+          if (u < 0.0 || u > geo.n - 1) outside = true;
           u = std::clamp(u, 0.0, double(geo.n - 1) - 1e-12);
           idx[k] = static_cast<long>(std::floor(u));
           frac[k] = u - double(idx[k]);
+        }
+        if (outside) {
+          ++clamped;
+          if (outside_is_fall) {
+            ++falls;
+            continue;
+          }
         }
         const double p = 1.0 / Q;
         auto add = [&](long node, double wgt) {

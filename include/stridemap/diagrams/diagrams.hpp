@@ -6,7 +6,9 @@
 //   stability map   on a grid of two parameters, the outcome of a fixed-point solve in each cell
 //                   (stable cycle / unstable cycle / no cycle / falls), its spectral radius and period;
 //                   rows are computed in order, the cells of a row in parallel, each warm-started from the
-//                   cell below it, so the result is bit-identical whatever the thread count.
+//                   cell below it, so the result is bit-identical whatever the thread count. Gaits can
+//                   coexist: when the warm start lands on an unstable cycle, the config's initial state
+//                   is tried too, so "stable" means a stable cycle was found from one of the two guesses.
 // Both work through ReturnMap (rebuilt per parameter value with set_parameter).
 #pragma once
 
