@@ -2,6 +2,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
+#include <functional>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -24,6 +26,74 @@ Progress terminal_progress(const char* what) {
 }
 
 void plot(const std::string& script, const std::string& dir) { plot_with_script(script, dir); }
+
+// Resumable long runs: finished columns/rows are appended (flushed and fsynced, one JSON line each) to
+// DIR/.journal-NAME.jsonl as they are computed; the first line is the run's fingerprint. A run started
+// again with the same command reads them back and goes on; a torn last line (killed mid-write) is
+// ignored. The final outputs are written atomically at the end and the journal removed.
+class Journal {
+ public:
+  Journal(const std::string& dir, const std::string& name, const std::string& fingerprint)
+      : dir_(dir), path_(dir.empty() ? "" : dir + "/.journal-" + name + ".jsonl"), fingerprint_(fingerprint) {}
+  std::vector<json> read() const {
+    std::vector<json> entries;
+    if (path_.empty()) return entries;
+    std::ifstream in(path_);
+    if (!in) return entries;
+    std::string line;
+    if (!std::getline(in, line)) return entries;
+    json head = json::parse(line, nullptr, false);
+    if (head.is_discarded() || head.value("fingerprint", "") != fingerprint_)
+      throw ConfigError("--out: '" + dir_ + "' holds an unfinished run of a different command; remove " + path_ +
+                        " or choose another directory");
+    while (std::getline(in, line)) {
+      json e = json::parse(line, nullptr, false);
+      if (e.is_discarded()) break;  // torn last line
+      entries.push_back(std::move(e));
+    }
+    return entries;
+  }
+  void append(const json& e) {
+    if (path_.empty()) return;
+    if (!f_) {
+      ensure_directory(dir_);
+      const bool fresh = !std::ifstream(path_).good();
+      f_ = std::fopen(path_.c_str(), "a");
+      if (!f_) throw std::runtime_error("cannot write " + path_);
+      if (fresh) write_line(json{{"fingerprint", fingerprint_}});
+    }
+    write_line(e);
+  }
+  void finish() {
+    if (f_) std::fclose(f_);
+    f_ = nullptr;
+    if (!path_.empty()) std::remove(path_.c_str());
+  }
+  ~Journal() {
+    if (f_) std::fclose(f_);
+  }
+
+ private:
+  void write_line(const json& e) {
+    const std::string s = e.dump() + "\n";
+    std::fwrite(s.data(), 1, s.size(), f_);
+    std::fflush(f_);
+    fsync(fileno(f_));
+  }
+  std::string dir_, path_, fingerprint_;
+  FILE* f_ = nullptr;
+};
+
+std::string fingerprint(const std::string& command, const Config& c, const std::string& args) {
+  json j = c.effective_values();
+  return std::to_string(std::hash<std::string>{}(command + "|" + args + "|" + j.dump()));
+}
+
+json vec_of(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+Eigen::VectorXd vec_from(const json& j) {
+  const std::vector<double> v = j.get<std::vector<double>>();
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size()));
+}
 }  // namespace
 
 void plot_with_script(const std::string& script, const std::string& dir) {
@@ -35,7 +105,29 @@ int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, co
                       bool want_plot) {
   const Config c = load_config(o);
   if (want_plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
-  const auto cols = orbit_diagram(c, opt, terminal_progress("orbit diagram"));
+  std::ostringstream args;
+  args.precision(17);
+  args << opt.key << " " << opt.from << " " << opt.to << " " << opt.n << " " << opt.transient << " " << opt.record
+       << " " << opt.distinct_tolerance;
+  Journal journal(out_dir, "orbit", fingerprint("orbit-diagram", c, args.str()));
+  std::vector<OrbitDiagramColumn> done;
+  for (const json& e : journal.read()) {
+    OrbitDiagramColumn col;
+    col.parameter = e["parameter"];
+    col.fell = e["fell"];
+    col.outcome = e["outcome"];
+    col.period = e["period"];
+    col.step_time = e["step_time"].get<std::vector<double>>();
+    col.step_length = e["step_length"].get<std::vector<double>>();
+    for (const json& x : e["state"]) col.state.push_back(vec_from(x));
+    done.push_back(std::move(col));
+  }
+  const auto cols = orbit_diagram(c, opt, terminal_progress("orbit diagram"), &done, [&](const OrbitDiagramColumn& col) {
+    json st = json::array();
+    for (const auto& x : col.state) st.push_back(vec_of(x));
+    journal.append({{"parameter", col.parameter}, {"fell", col.fell}, {"outcome", col.outcome}, {"period", col.period},
+                    {"step_time", col.step_time}, {"step_length", col.step_length}, {"state", st}});
+  });
   std::ostringstream csv;
   csv.precision(12);
   csv << "parameter,index,step_time,step_length,outcome\n";
@@ -52,6 +144,7 @@ int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, co
     ensure_directory(out_dir);
     write_file_atomic(out_dir + "/orbit.csv", csv.str());
     write_file_atomic(out_dir + "/orbit.json", report.dump(2) + "\n");
+    journal.finish();
     if (want_plot) plot("plot_orbit_diagram.py", out_dir);
   }
   if (o.json) {
@@ -83,7 +176,32 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
     if (ax.n < 2 || ax.from == ax.to) throw ConfigError("--boundaries: --x needs FROM != TO and N >= 2");
   }
   if (threads <= 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  const auto cells = stability_map(c, ax, ay, threads, terminal_progress("stability map"));
+  std::ostringstream args;
+  args.precision(17);
+  for (const GridAxis* a : {&ax, &ay}) args << a->key << " " << a->from << " " << a->to << " " << a->n << " ";
+  Journal journal(out_dir, "stability-map", fingerprint("stability-map", c, args.str()));
+  std::vector<StabilityCell> done;
+  for (const json& e : journal.read())
+    for (const json& cj : e["cells"]) {
+      StabilityCell cell;
+      cell.x = cj["x"];
+      cell.y = cj["y"];
+      cell.outcome = cj["outcome"];
+      cell.detail = cj["detail"];
+      cell.spectral_radius = cj["spectral_radius"];
+      cell.period = cj["period"];
+      cell.fixed_point = vec_from(cj["fixed_point"]);
+      done.push_back(std::move(cell));
+    }
+  const auto cells = stability_map(c, ax, ay, threads, terminal_progress("stability map"), &done,
+                                   [&](int row, const std::vector<StabilityCell>& rc) {
+                                     json arr = json::array();
+                                     for (const StabilityCell& cell : rc)
+                                       arr.push_back({{"x", cell.x}, {"y", cell.y}, {"outcome", cell.outcome},
+                                                      {"detail", cell.detail}, {"spectral_radius", cell.spectral_radius},
+                                                      {"period", cell.period}, {"fixed_point", vec_of(cell.fixed_point)}});
+                                     journal.append({{"row", row}, {"cells", arr}});
+                                   });
   BifurcationCurves curves;
   if (boundaries) curves = bifurcation_curves(c, ax, ay, cells, threads, {}, terminal_progress("boundaries (rows)"));
   std::ostringstream csv;
@@ -107,6 +225,7 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
       std::remove((out_dir + "/boundaries.json").c_str());
       std::remove((out_dir + "/boundaries.csv").c_str());
     }
+    journal.finish();
     if (want_plot) plot("plot_stability_map.py", out_dir);
   }
   if (o.json) {

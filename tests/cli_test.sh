@@ -95,5 +95,20 @@ expect_code 0 "stability-map --boundaries" "$bin" stability-map "$data/compass_g
 /usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/sb/boundaries.json')); sys.exit(0 if any(c.get('type')=='period_doubling' for c in d['curves']) else 1)" \
   && ok || bad "no period-doubling curve in boundaries.json"
 
+# orbit-diagram and stability-map resume after SIGKILL with output identical to an uninterrupted run
+"$bin" orbit-diagram "$data/compass_gait.yaml" --param ground.slope --from 0.06 --to 0.09 --n 24 --out "$tmp/od1" >/dev/null
+"$bin" orbit-diagram "$data/compass_gait.yaml" --param ground.slope --from 0.06 --to 0.09 --n 24 --out "$tmp/od2" >/dev/null &
+pid=$!; sleep 0.4; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+[ ! -e "$tmp/od2/orbit.csv" ] && [ -e "$tmp/od2/.journal-orbit.jsonl" ] && ok || echo "note: orbit-diagram finished before the kill"
+"$bin" orbit-diagram "$data/compass_gait.yaml" --param ground.slope --from 0.06 --to 0.09 --n 24 --out "$tmp/od2" >/dev/null
+cmp -s "$tmp/od1/orbit.csv" "$tmp/od2/orbit.csv" && ok || bad "resumed orbit diagram differs"
+[ ! -e "$tmp/od2/.journal-orbit.jsonl" ] && ok || bad "journal left after a finished orbit diagram"
+"$bin" stability-map "$data/compass_gait.yaml" --x ground.slope:0.03:0.09:5 --y model.hip_mass:6:14:5 --out "$tmp/sm1" >/dev/null
+"$bin" stability-map "$data/compass_gait.yaml" --x ground.slope:0.03:0.09:5 --y model.hip_mass:6:14:5 --out "$tmp/sm2" >/dev/null &
+pid=$!; sleep 0.3; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+"$bin" stability-map "$data/compass_gait.yaml" --x ground.slope:0.03:0.09:5 --y model.hip_mass:6:14:5 --out "$tmp/sm2" >/dev/null
+cmp -s "$tmp/sm1/stability_map.csv" "$tmp/sm2/stability_map.csv" && ok || bad "resumed stability map differs"
+expect_code 2 "journal of another run" bash -c "mkdir -p '$tmp/sm3' && printf '{\"fingerprint\":\"x\"}\n' > '$tmp/sm3/.journal-stability-map.jsonl' && '$bin' stability-map '$data/compass_gait.yaml' --x ground.slope:0.03:0.09:3 --y model.hip_mass:6:14:2 --out '$tmp/sm3'"
+
 echo "$passes passed, $fails failed"
 [ "$fails" = 0 ]

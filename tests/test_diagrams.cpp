@@ -102,3 +102,33 @@ TEST(StabilityMap, RejectsMalformedAxis) {
   EXPECT_THROW(parse_grid_axis("--x", "ground.slope:a:0.2:3"), ConfigError);
   EXPECT_THROW(parse_grid_axis("--x", "model.type:0:1:3"), ConfigError);
 }
+
+TEST(Resume, OrbitDiagramAndStabilityMapGoOnWhereTheyStopped) {
+  OrbitDiagramOptions o;
+  o.key = "ground.slope";
+  o.from = 0.07;
+  o.to = 0.088;
+  o.n = 10;
+  o.transient = 100;
+  o.record = 16;
+  const auto full = orbit_diagram(compass(), o);
+  std::vector<OrbitDiagramColumn> part(full.begin(), full.begin() + 4);
+  int called = 0;
+  const auto resumed = orbit_diagram(compass(), o, {}, &part, [&](const OrbitDiagramColumn&) { ++called; });
+  EXPECT_EQ(called, 6);
+  ASSERT_EQ(resumed.size(), full.size());
+  for (size_t i = 0; i < full.size(); ++i) {
+    EXPECT_EQ(resumed[i].step_time, full[i].step_time);  // bit-identical
+    EXPECT_EQ(resumed[i].period, full[i].period);
+  }
+  const GridAxis x = parse_grid_axis("--x", "ground.slope:0.03:0.09:3");
+  const GridAxis y = parse_grid_axis("--y", "model.hip_mass:6:14:4");
+  const auto grid = stability_map(compass(), x, y, 2);
+  std::vector<StabilityCell> rows(grid.begin(), grid.begin() + 2 * 3);
+  const auto again = stability_map(compass(), x, y, 1, {}, &rows);
+  ASSERT_EQ(again.size(), grid.size());
+  for (size_t i = 0; i < grid.size(); ++i) {
+    EXPECT_EQ(again[i].outcome, grid[i].outcome);
+    EXPECT_EQ(again[i].spectral_radius, grid[i].spectral_radius);
+  }
+}

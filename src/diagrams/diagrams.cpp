@@ -2,6 +2,7 @@
 #include "stridemap/diagrams/diagrams.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <atomic>
 #include <cmath>
 #include <sstream>
@@ -30,7 +31,8 @@ int count_distinct(std::vector<double> v, double tol) {
 }  // namespace
 
 std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitDiagramOptions& opt,
-                                              const Progress& progress) {
+                                              const Progress& progress, const std::vector<OrbitDiagramColumn>* done,
+                                              const std::function<void(const OrbitDiagramColumn&)>& on_column) {
   require_numeric_key("--param", opt.key);
   if (opt.n < 1) throw ConfigError("--n: must be at least 1");
   if (opt.record < 1 || opt.transient < 0) throw ConfigError("--record/--transient: must be positive");
@@ -43,7 +45,15 @@ std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitD
   std::vector<OrbitDiagramColumn> out;
   Eigen::VectorXd x = map->initial_state();
   const int steps_per_eval = map->steps_per_evaluation();
-  for (int i = 0; i < opt.n; ++i) {
+  int first = 0;
+  if (done && !done->empty()) {
+    out = *done;
+    first = static_cast<int>(std::min<size_t>(done->size(), size_t(opt.n)));
+    out.resize(first);
+    const OrbitDiagramColumn& last = out.back();
+    if (!last.fell && !last.state.empty()) x = last.state.back();
+  }
+  for (int i = first; i < opt.n; ++i) {
     const double p = opt.n == 1 ? opt.from : opt.from + (opt.to - opt.from) * i / (opt.n - 1);
     map->set_parameter(opt.key, p);
     OrbitDiagramColumn col;
@@ -73,6 +83,7 @@ std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitD
     } else {
       x = map->initial_state();
     }
+    if (on_column) on_column(col);
     out.push_back(std::move(col));
     if (progress) progress(i + 1, opt.n);
   }
@@ -145,7 +156,8 @@ StabilityCell solve_cell(ReturnMap& map, const GridAxis& ax, const GridAxis& ay,
 }  // namespace
 
 std::vector<StabilityCell> stability_map(const Config& config, const GridAxis& ax, const GridAxis& ay, int threads,
-                                         const Progress& progress) {
+                                         const Progress& progress, const std::vector<StabilityCell>* done,
+                                         const std::function<void(int, const std::vector<StabilityCell>&)>& on_row) {
   for (const GridAxis* a : {&ax, &ay})
     for (double v : {a->from, a->to}) {
       Config probe = config;
@@ -156,16 +168,28 @@ std::vector<StabilityCell> stability_map(const Config& config, const GridAxis& a
   for (int t = 0; t < threads; ++t) maps.push_back(make_return_map(config));
   std::vector<StabilityCell> cells(size_t(ax.n) * ay.n);
   auto at = [&](int i, int j) -> StabilityCell& { return cells[size_t(j) * ax.n + i]; };
-  int done = 0;
-  // first row: along x, each cell from its left neighbour
-  Eigen::VectorXd guess = maps[0]->initial_state();
-  for (int i = 0; i < ax.n; ++i) {
-    at(i, 0) = solve_cell(*maps[0], ax, ay, i, 0, guess);
-    if (at(i, 0).fixed_point.size()) guess = at(i, 0).fixed_point;
-    if (progress) progress(++done, ax.n * ay.n);
+  int finished = 0, first_row = 0;
+  auto row_cells = [&](int j) {
+    return std::vector<StabilityCell>(cells.begin() + size_t(j) * ax.n, cells.begin() + size_t(j + 1) * ax.n);
+  };
+  if (done && !done->empty()) {
+    first_row = static_cast<int>(std::min<size_t>(done->size() / size_t(ax.n), size_t(ay.n)));
+    std::copy(done->begin(), done->begin() + size_t(first_row) * ax.n, cells.begin());
+    finished = first_row * ax.n;
+  }
+  if (first_row == 0) {
+    // first row: along x, each cell from its left neighbour
+    Eigen::VectorXd guess = maps[0]->initial_state();
+    for (int i = 0; i < ax.n; ++i) {
+      at(i, 0) = solve_cell(*maps[0], ax, ay, i, 0, guess);
+      if (at(i, 0).fixed_point.size()) guess = at(i, 0).fixed_point;
+      if (progress) progress(++finished, ax.n * ay.n);
+    }
+    if (on_row) on_row(0, row_cells(0));
+    first_row = 1;
   }
   // later rows: each cell from the cell below it, the cells of a row in parallel
-  for (int j = 1; j < ay.n; ++j) {
+  for (int j = first_row; j < ay.n; ++j) {
     std::atomic<int> next{0};
     auto work = [&](int t) {
       for (int i = next++; i < ax.n; i = next++) {
@@ -178,8 +202,9 @@ std::vector<StabilityCell> stability_map(const Config& config, const GridAxis& a
     for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
     work(0);
     for (std::thread& th : pool) th.join();
-    done += ax.n;
-    if (progress) progress(done, ax.n * ay.n);
+    finished += ax.n;
+    if (on_row) on_row(j, row_cells(j));
+    if (progress) progress(finished, ax.n * ay.n);
   }
   return cells;
 }

@@ -56,14 +56,24 @@ double normal_quantile(double p) {
          (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
 }
 
-// Terrain nodes: quantile midpoints of the height distribution, equal probability 1/Q each.
-std::vector<double> terrain_nodes(double sd, bool uniform, int Q) {
-  std::vector<double> h(static_cast<size_t>(Q));
-  for (int q = 0; q < Q; ++q) {
-    const double p = (q + 0.5) / Q;
-    h[q] = uniform ? std::sqrt(3.0) * sd * (2.0 * p - 1.0) : sd * normal_quantile(p);
+// Terrain nodes and weights: Gauss quadrature of the height distribution (Golub-Welsch): Hermite for
+// the normal (exact for polynomials of degree 2Q - 1, and nodes out to the tails, where falls come
+// from: equal-probability quantile midpoints stop at ~1.7 sd for Q = 11 and lengthen the first-
+// passage time), Legendre for the uniform.
+void terrain_nodes(double sd, bool uniform, int Q, std::vector<double>& h, std::vector<double>& w) {
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(Q, Q);
+  for (int k = 1; k < Q; ++k) {
+    const double b = uniform ? k / std::sqrt(4.0 * k * k - 1.0) : std::sqrt(double(k));
+    J(k, k - 1) = J(k - 1, k) = b;
   }
-  return h;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(J);
+  h.resize(static_cast<size_t>(Q));
+  w.resize(static_cast<size_t>(Q));
+  for (int q = 0; q < Q; ++q) {
+    const double x = es.eigenvalues()[q], v0 = es.eigenvectors()(0, q);
+    h[q] = uniform ? std::sqrt(3.0) * sd * x : sd * x;
+    w[q] = v0 * v0;  // the weights sum to 1 (the measure's total mass)
+  }
 }
 
 // Wilson-Hilferty quantile of a chi-square with k degrees of freedom.
@@ -107,7 +117,6 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
   const double confidence = config.number("robustness.mfpt.confidence");
   const int Q = static_cast<int>(config.integer("robustness.mfpt.terrain_nodes"));
   const double sigmas = config.number("robustness.mfpt.mesh_sigmas");
-  const bool outside_is_fall = getenv("MFPT_CLAMP") == nullptr;
 
   // one-step map at the cycle, in the starting side's coordinates
   auto map = make_return_map(config);
@@ -196,51 +205,74 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
     }
     geo.half.assign(static_cast<size_t>(geo.d), 0.0);
     for (int k = 0; k < geo.d; ++k) geo.half[k] = sigmas * std::sqrt(std::max(Sg(k, k), 1e-300));
-    const std::vector<double> hq = terrain_nodes(sd, c.spec.terrain_uniform, Q);
+    std::vector<double> hq, pq;
+    terrain_nodes(sd, c.spec.terrain_uniform, Q, hq, pq);
     const long nodes = geo.nodes();
     DisturbanceSpec spec = c.spec;
     spec.terrain_height_sd = sd;
     char tag[32];
     std::snprintf(tag, sizeof tag, "r%zu", ir);
-    // Markov transitions: one sample per (mesh node, previous terrain node, terrain node), and the
-    // start on the cycle (flat ground before it)
+    // Markov chain, stage 1: the state of each chain state (node s, previous terrain node qp) is
+    // x(s, qp) = P(x* + V s, h_qp), a true post-impact state after landing at h_qp.
     const MeshGeometry g = geo;
     const Eigen::VectorXd xs = c.ref.x;
     const int side = c.ref.side;
-    const Eigen::VectorXd off = off_mesh * bh;  // off-mesh part of the response to a unit landing height
-    const long QQ = long(Q) * Q, n_trans = nodes * QQ + Q;
+    const long states = nodes * Q;
     json extra = {{"roughness", sd}, {"mesh", geo.n}, {"dims", geo.d}, {"nodes", Q}, {"sigmas", sigmas}};
-    const SweepResult markov = run_sweep(
-        n_trans,
-        [config, g, xs, side, hq, biped, off, nodes, QQ, Q]() -> SampleTask {
-          std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
-          return [w, g, xs, side, hq, biped, off, nodes, QQ, Q](long i) {
+    auto step_task = [config, side, biped]() {
+      std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
+      return [w, side, biped](const Eigen::VectorXd& x, double h, json& rec) {
+        StepDisturbance d;
+        d.ground_height = h;
+        const StepSummary s = w->step(x, side, &d);
+        if (s.outcome != Outcome::kWalking) {
+          rec["fall"] = outcome_name(s.outcome);
+          return false;
+        }
+        const Eigen::VectorXd xn = biped ? w->mirror(s.x_plus) : s.x_plus;
+        rec["x"] = std::vector<double>(xn.data(), xn.data() + xn.size());
+        return true;
+      };
+    };
+    const SweepResult built = run_sweep(
+        states,
+        [step_task, g, xs, hq, Q]() -> SampleTask {
+          auto step = step_task();
+          return [step, g, xs, hq, Q](long i) {
             Eigen::VectorXd x = xs;
-            size_t q;
-            if (i < nodes * QQ) {
-              const long node = i / QQ;
-              const size_t qp = static_cast<size_t>((i / Q) % Q);
-              q = static_cast<size_t>(i % Q);
-              for (int k = 0; k < g.d; ++k) x += g.V.col(k) * g.coordinate(k, node);
-              x += off * hq[qp];
-            } else {
-              q = static_cast<size_t>(i - nodes * QQ);
-            }
-            StepDisturbance d;
-            d.ground_height = hq[q];
-            const StepSummary s = w->step(x, side, &d);
+            for (int k = 0; k < g.d; ++k) x += g.V.col(k) * g.coordinate(k, i / Q);
             json rec;
-            if (s.outcome != Outcome::kWalking) {
-              rec["fall"] = outcome_name(s.outcome);
-              return rec;
-            }
-            const Eigen::VectorXd xn = biped ? w->mirror(s.x_plus) : s.x_plus;
-            const Eigen::VectorXd sc = g.R * (xn - xs);
-            rec["s"] = std::vector<double>(sc.data(), sc.data() + g.d);
+            step(x, hq[static_cast<size_t>(i % Q)], rec);
             return rec;
           };
         },
-        stage_options(base, "mfpt", std::string("markov_") + tag, config, extra));
+        stage_options(base, "mfpt", std::string("markov_states_") + tag, config, extra));
+    // stage 2: from each built state (and from the cycle itself, the start), one step per terrain
+    // node: does it fall?
+    SweepResult steps;
+    if (built.complete) {
+      std::vector<Eigen::VectorXd> from(static_cast<size_t>(states + 1));
+      for (long i = 0; i < states; ++i)
+        if (built.records[i].contains("x")) {
+          const std::vector<double> v = built.records[i]["x"].get<std::vector<double>>();
+          from[i] = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<long>(v.size()));
+        }
+      from[states] = xs;
+      steps = run_sweep(
+          (states + 1) * Q,
+          [step_task, from, hq, Q]() -> SampleTask {
+            auto step = step_task();
+            return [step, from, hq, Q](long i) {
+              const Eigen::VectorXd& x = from[static_cast<size_t>(i / Q)];
+              json rec;
+              if (x.size() == 0) return json{{"fall", "no_state"}};
+              step(x, hq[static_cast<size_t>(i % Q)], rec);
+              return json{{"fall", rec.contains("fall") ? rec["fall"] : json()}};
+            };
+          },
+          stage_options(base, "mfpt", std::string("markov_steps_") + tag, config, extra));
+    }
+    const bool markov_complete = built.complete && steps.complete;
     // Monte Carlo
     const long steps_cap = max_steps;
     const Context cc = c;
@@ -256,66 +288,67 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
           };
         },
         stage_options(base, "mfpt", std::string("mc_") + tag, config, {{"roughness", sd}, {"max_steps", steps_cap}}));
-    r.complete = r.complete && markov.complete && mc.complete;
-    r.computed += markov.computed + mc.computed;
-    r.resumed += markov.resumed + mc.resumed;
+    r.complete = r.complete && markov_complete && mc.complete;
+    r.computed += built.computed + steps.computed + mc.computed;
+    r.resumed += built.resumed + steps.resumed + mc.resumed;
     json entry = {{"roughness", sd}};
-    if (markov.complete) {
-      // chain states (node, previous terrain node): index node * Q + qp; T over them, fall absorbing
-      const long states = nodes * Q;
+    if (markov_complete) {
+      // State (node, qp) stands for x(node, qp); a step from it with terrain node q walks (stage 2)
+      // or falls, and its result x(node', q) is represented by the mesh coordinates of the state it
+      // started from: s' = R (x(node, qp) - x*), spread over the neighbouring nodes by bilinear
+      // weights (outside the mesh: a fall). The next state's own deviation off the mesh plane is
+      // dropped before its step, which the map's structural zero multipliers forget to first order.
       std::vector<Eigen::Triplet<double>> trip;
-      Eigen::VectorXd walk_on = Eigen::VectorXd::Zero(states);  // T 1: probability of not falling
-      long falls = 0, clamped = 0;
+      Eigen::VectorXd walk_on = Eigen::VectorXd::Zero(states);  // T 1: probability of walking on
+      long falls = 0, outside_count = 0;
       double start_walk = 0.0;
-      std::vector<std::pair<long, double>> start_to;  // the start's transitions
-      for (long i = 0; i < n_trans; ++i) {
-        const json& rec = markov.records[i];
-        const bool from_start = i >= nodes * QQ;
-        const long row = from_start ? -1 : i / Q;  // (node * Q + qp)
-        const long q = from_start ? i - nodes * QQ : i % Q;
-        if (rec.contains("fall")) {
-          ++falls;
-          continue;
+      std::vector<std::pair<long, double>> start_to;
+      for (long st = 0; st <= states; ++st) {
+        Eigen::VectorXd x = xs;
+        if (st < states) {
+          if (!built.records[st].contains("x")) continue;  // no such state: absorbing
+          const std::vector<double> v = built.records[st]["x"].get<std::vector<double>>();
+          x = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<long>(v.size()));
         }
-        const std::vector<double> sv = rec["s"].get<std::vector<double>>();
+        const Eigen::VectorXd sv = geo.R * (x - xs);
         long idx[2] = {0, 0};
         double frac[2] = {0.0, 0.0};
         bool outside = false;
         for (int k = 0; k < geo.d; ++k) {
-          double u = (sv[k] + geo.half[k]) / (2.0 * geo.half[k]) * (geo.n - 1);
+          const double u = (sv[k] + geo.half[k]) / (2.0 * geo.half[k]) * (geo.n - 1);
           if (u < 0.0 || u > geo.n - 1) outside = true;
-          u = std::clamp(u, 0.0, double(geo.n - 1) - 1e-12);
-          idx[k] = static_cast<long>(std::floor(u));
-          frac[k] = u - double(idx[k]);
+          const double uc = std::clamp(u, 0.0, double(geo.n - 1) - 1e-12);
+          idx[k] = static_cast<long>(std::floor(uc));
+          frac[k] = uc - double(idx[k]);
         }
-        if (outside) {
-          ++clamped;
-          if (outside_is_fall) {
+        if (outside) ++outside_count;
+        for (long q = 0; q < Q; ++q) {
+          const double p = pq[static_cast<size_t>(q)];
+          if (!steps.records[st * Q + q]["fall"].is_null() || outside) {
             ++falls;
             continue;
           }
-        }
-        const double p = 1.0 / Q;
-        auto add = [&](long node, double wgt) {
-          const long col = node * Q + q;
-          if (from_start) {
-            start_to.emplace_back(col, p * wgt);
+          auto add = [&](long node, double wgt) {
+            if (wgt == 0.0) return;
+            if (st == states) {
+              start_to.emplace_back(node * Q + q, p * wgt);
+            } else {
+              trip.emplace_back(st, node * Q + q, p * wgt);
+            }
+          };
+          if (st == states) {
+            start_walk += p;
           } else {
-            trip.emplace_back(row, col, p * wgt);
+            walk_on[st] += p;
           }
-        };
-        if (from_start) {
-          start_walk += p;
-        } else {
-          walk_on[row] += p;
-        }
-        if (geo.d == 1) {
-          add(idx[0], 1 - frac[0]);
-          add(idx[0] + 1, frac[0]);
-        } else {
-          for (int a2 = 0; a2 < 2; ++a2)
-            for (int b2 = 0; b2 < 2; ++b2)
-              add((idx[1] + b2) * geo.n + idx[0] + a2, (a2 ? frac[0] : 1 - frac[0]) * (b2 ? frac[1] : 1 - frac[1]));
+          if (geo.d == 1) {
+            add(idx[0], 1 - frac[0]);
+            add(idx[0] + 1, frac[0]);
+          } else {
+            for (int a2 = 0; a2 < 2; ++a2)
+              for (int b2 = 0; b2 < 2; ++b2)
+                add((idx[1] + b2) * geo.n + idx[0] + a2, (a2 ? frac[0] : 1 - frac[0]) * (b2 ? frac[1] : 1 - frac[1]));
+          }
         }
       }
       Eigen::SparseMatrix<double> T(states, states), I(states, states);
@@ -329,7 +362,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
       entry["markov"] = m_start;
       entry["markov_states"] = states;
       entry["markov_fall_transitions"] = falls;
-      entry["markov_clamped"] = clamped;
+      entry["markov_states_outside_mesh"] = outside_count;
       entry["mesh_half_widths"] = geo.half;
     }
     if (mc.complete) {

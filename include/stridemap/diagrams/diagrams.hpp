@@ -41,8 +41,13 @@ struct OrbitDiagramColumn {
 
 using Progress = std::function<void(int done, int total)>;
 
+// Resuming: `done` holds columns finished by an earlier, interrupted run of the same sweep (the
+// first done->size() values); they are kept and the sweep goes on from the last one's attractor, so
+// the result equals an uninterrupted run. `on_column` is called as each new column is finished.
 std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitDiagramOptions& opt,
-                                              const Progress& progress = {});
+                                              const Progress& progress = {},
+                                              const std::vector<OrbitDiagramColumn>* done = nullptr,
+                                              const std::function<void(const OrbitDiagramColumn&)>& on_column = {});
 
 struct GridAxis {
   std::string key;
@@ -61,7 +66,11 @@ struct StabilityCell {
   Eigen::VectorXd fixed_point;
 };
 
-std::vector<StabilityCell> stability_map(const Config& config, const GridAxis& x, const GridAxis& y, int threads,
-                                         const Progress& progress = {});
+// Resuming: `done` holds the cells of the complete rows of an earlier run (row-major, a multiple of
+// x.n); the map goes on with the next row. `on_row` is called with (row index, its cells) per row.
+std::vector<StabilityCell> stability_map(
+    const Config& config, const GridAxis& x, const GridAxis& y, int threads, const Progress& progress = {},
+    const std::vector<StabilityCell>* done = nullptr,
+    const std::function<void(int, const std::vector<StabilityCell>&)>& on_row = {});
 
 }  // namespace stridemap
