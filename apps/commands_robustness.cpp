@@ -5,7 +5,11 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#ifdef STRIDEMAP_HAVE_MPI
+#include <mpi.h>
+#endif
 
 #include "cli_common.hpp"
 #include "stridemap/robustness/disturbance.hpp"
@@ -71,17 +75,81 @@ void print_text(const MeasureResult& r) {
   if (!r.complete) std::printf("incomplete: rerun the same command to continue\n");
 }
 
+// MPI (optional, CMake option STRIDEMAP_WITH_MPI): started by mpirun (its environment variables
+// tell), the ranks share the samples (i % ranks == rank), exchange their records after every sweep
+// (allgather) and rank 0 alone prints and writes. Without mpirun, no MPI at all.
+struct MpiSession {
+  int rank = 0, size = 1;
+  bool active = false;
+  MpiSession() {
+#ifdef STRIDEMAP_HAVE_MPI
+    if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMIX_RANK") && !std::getenv("PMI_SIZE")) return;
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    active = true;
+#endif
+  }
+  ~MpiSession() {
+#ifdef STRIDEMAP_HAVE_MPI
+    if (active) MPI_Finalize();
+#endif
+  }
+  void abort() {
+#ifdef STRIDEMAP_HAVE_MPI
+    if (active && size > 1) MPI_Abort(MPI_COMM_WORLD, 3);
+#endif
+  }
+  // Every rank ends with every record: the records of each rank as JSON text, all-gathered.
+  void allgather(std::vector<json>& records) const {
+#ifdef STRIDEMAP_HAVE_MPI
+    json mine = json::array();
+    for (size_t i = 0; i < records.size(); ++i)
+      if (!records[i].is_null()) mine.push_back({i, records[i]});
+    const std::string text = mine.dump();
+    const int n = static_cast<int>(text.size());
+    std::vector<int> lengths(static_cast<size_t>(size)), offsets(static_cast<size_t>(size), 0);
+    MPI_Allgather(&n, 1, MPI_INT, lengths.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + lengths[r - 1];
+    std::string all(static_cast<size_t>(offsets[size - 1] + lengths[size - 1]), '\0');
+    MPI_Allgatherv(text.data(), n, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, MPI_COMM_WORLD);
+    for (int r = 0; r < size; ++r)
+      for (const json& e : json::parse(all.substr(static_cast<size_t>(offsets[r]), static_cast<size_t>(lengths[r]))))
+        if (records[e[0].get<size_t>()].is_null()) records[e[0].get<size_t>()] = e[1];
+#else
+    (void)records;
+#endif
+  }
+};
+
 }  // namespace
 
 int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads) {
+  MpiSession mpi;
   const Config config = load_config(o);
   build_scenario(config);     // model checks first: bad input fails before anything is written
   disturbance_spec(config);
   SweepOptions sweep;
   sweep.threads = threads;
-  sweep.progress = isatty(STDERR_FILENO) != 0;
+  sweep.rank = mpi.rank;
+  sweep.ranks = mpi.size;
+  if (mpi.size > 1) sweep.merge = [&mpi](std::vector<json>& records) { mpi.allgather(records); };
+  sweep.progress = mpi.rank == 0 && isatty(STDERR_FILENO) != 0;
   if (!out_dir.empty()) sweep.journal = out_dir + "/" + measure;
-  const MeasureResult r = run_measure(measure, config, sweep);
+  MeasureResult r;
+  try {
+    r = run_measure(measure, config, sweep);
+  } catch (const ConfigError&) {
+    throw;  // the same on every rank
+  } catch (...) {
+    mpi.abort();
+    throw;
+  }
+  if (mpi.rank != 0) return r.complete ? 0 : 1;
+  if (!out_dir.empty())
+    std::fprintf(stderr, "stridemap robustness: %ld samples computed, %ld resumed from the journal\n", r.computed,
+                 r.resumed);
   json j;
   j["measure"] = r.measure;
   j["config"] = o.config_path;

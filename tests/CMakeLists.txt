@@ -21,3 +21,16 @@ gtest_discover_tests(stridemap_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME install_and_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
+# Robustness under disturbances (its own binary: it can be built and run alone).
+add_executable(stridemap_robustness_tests test_robustness.cpp)
+target_link_libraries(stridemap_robustness_tests PRIVATE stridemap GTest::gtest_main)
+target_compile_definitions(stridemap_robustness_tests PRIVATE STRIDEMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(stridemap_robustness_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME robustness_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robustness_cli_test.sh
+  $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
+if(STRIDEMAP_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  # the same results from 2 MPI ranks as from one process
+  add_test(NAME robustness_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh ${MPIEXEC_EXECUTABLE}
+    $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
+endif()

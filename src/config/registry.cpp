@@ -161,12 +161,13 @@ const std::vector<ParamSpec>& parameter_table() {
         integer("robustness.mfpt.samples", 400, 2, 1e8, "mfpt: Monte Carlo walks per roughness"),
         integer("robustness.mfpt.max_steps", 20000, 1, 1e9, "mfpt: a Monte Carlo walk still walking is censored here"),
         num("robustness.mfpt.confidence", "-", 0.95, 0.5, 0.9999, "mfpt: confidence level of the Monte Carlo interval"),
-        integer("robustness.mfpt.mesh_dims", 1, 1, 2, "mfpt: Markov mesh dimension (dominant eigendirections of the map)"),
-        integer("robustness.mfpt.mesh", 61, 3, 2001, "mfpt: Markov mesh points per dimension"),
-        num("robustness.mfpt.mesh_sigmas", "-", 6.0, 0.5, 100,
-            "mfpt: mesh half-width in standard deviations of the linearised stationary spread"),
-        integer("robustness.mfpt.terrain_nodes", 15, 2, 1001,
-            "mfpt: equal-probability nodes that discretise the terrain distribution in the Markov chain"),
+        integer("robustness.mfpt.mesh_dims", 0, 0, 2,
+                "mfpt: Markov mesh dimension: 1 (real dominant multiplier), 2 (complex pair); 0: the one that fits"),
+        integer("robustness.mfpt.mesh", 31, 3, 2001, "mfpt: Markov mesh points per dimension (odd: one on the cycle)"),
+        num("robustness.mfpt.mesh_sigmas", "-", 8.0, 0.5, 100,
+            "mfpt: mesh half-width in standard deviations of the linearised stationary spread (outside: a fall)"),
+        integer("robustness.mfpt.terrain_nodes", 11, 2, 1001,
+            "mfpt: equal-probability bins (conditional means) that discretise the terrain in the Markov chain"),
     };
     for (ParamSpec& p : t)
       if (p.key == "initial.q" || p.key == "initial.qd" || p.key == "control.empirical_roll.coefficients")

@@ -1,6 +1,8 @@
 // biped3d closed loop: heel-strike outcome with validity checks, and trajectory channels.
 #include "stridemap/hybrid/biped3d_system.hpp"
 
+#include <ceres/jet.h>
+
 #include <cmath>
 
 namespace stridemap {
@@ -58,6 +60,100 @@ Eigen::Vector3d Biped3dSystem::push_velocity_change(const State& x, const Mode& 
   d.head<2>() = M.topLeftCorner<2, 2>().ldlt().solve(f.head<2>());
   return d;
 }
+
+// The perturbed closed loop (see the header).
+template <class T>
+void Biped3dSystem::rhs_perturbed(double t, const StateT<T>& x, const Mode& mode, StateT<T>& xd,
+                                  Biped3dTorques* torques) const {
+  const int s = mode.side;
+  const Vec3T<T> q = x.template head<3>(), qd = x.template tail<3>();
+  const Mat3T<T> M = model_.mass_matrix(q, s);
+  const Vec3T<T> h = model_.coriolis(q, qd, s) * qd + model_.gravity(q, s);
+  const Biped3d& cm = controller_model();
+  Vec3T<T> qm = q, qdm = qd;
+  if (noise_)
+    for (int i = 0; i < 3; ++i) {
+      qm[i] += noise_q_[i];
+      qdm[i] += noise_qd_[i];
+    }
+  Vec3T<T> tau_g = Vec3T<T>::Zero(), tau_ef = Vec3T<T>::Zero(), tau_roll = Vec3T<T>::Zero();
+  T den = T(0.0);
+  if (control_.gravity) tau_g = gravity_reconstruction_torque(cm, qm, s);
+  if (control_.energy_feedback) tau_ef = energy_feedback_torque(cm, control_.ef, qm, qdm, &den);
+  if (control_.spline_roll) tau_roll[0] += spline_roll_torque(control_.spline, t, s, qm[0], qdm[0]);
+  if (control_.empirical_roll) tau_roll[0] += empirical_roll_torque(cm, control_.emp, s, qm, qdm);
+  Vec3T<T> b = tau_g + tau_ef + tau_roll, cstar = Vec3T<T>::Zero();
+  if (noise_)
+    for (int i = 0; i < 3; ++i) b[i] += noise_tau_[i];
+  Mat3T<T> Ms = Mat3T<T>::Zero();
+  if (control_.decoupling) {
+    const Mat3T<T> Mc = cm.mass_matrix(qm, s);
+    cstar = decoupling_velocity_torque(cm.coriolis(qm, qdm, s), qdm);
+    b += cstar;
+    Ms(1, 0) = Mc(1, 0);
+    Ms(2, 0) = Mc(2, 0);
+  }
+  bool sat[3] = {false, false, false};
+  double sat_value[3] = {0.0, 0.0, 0.0};
+  const int actuated = mode.locked ? 2 : 3;
+  Vec3T<T> qdd;
+  T lambda = T(0.0);
+  for (int pass = 0; pass < 4; ++pass) {
+    Mat3T<T> A = M;
+    Vec3T<T> r = -h;
+    for (int i = 0; i < 3; ++i) {
+      if (sat[i]) {
+        r[i] += sat_value[i];
+      } else {
+        for (int j = 0; j < 3; ++j) A(i, j) -= Ms(i, j);
+        r[i] += b[i];
+      }
+    }
+    if (mode.locked) {  // qdd3 = 0; rows 1-2 give qdd1, qdd2; row 3 the lock's multiplier (Eq. 21)
+      const T det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+      qdd[0] = (r[0] * A(1, 1) - A(0, 1) * r[1]) / det;
+      qdd[1] = (A(0, 0) * r[1] - A(1, 0) * r[0]) / det;
+      qdd[2] = T(0.0);
+      lambda = A(2, 0) * qdd[0] + A(2, 1) * qdd[1] - r[2];
+    } else {
+      qdd = A.inverse() * r;
+    }
+    if (!saturate_) break;
+    int worst = -1;
+    double excess = 0.0, worst_tau = 0.0;
+    for (int i = 0; i < actuated; ++i) {
+      if (sat[i]) continue;
+      const double tau = scalar_value(T(Ms(i, 0) * qdd[0] + b[i]));  // M* has only roll-column entries
+      const double e = std::abs(tau) - torque_limit_[i];
+      if (e > excess) {
+        excess = e;
+        worst = i;
+        worst_tau = tau;
+      }
+    }
+    if (worst < 0) break;
+    sat[worst] = true;
+    sat_value[worst] = worst_tau > 0.0 ? torque_limit_[worst] : -torque_limit_[worst];
+  }
+  xd.template head<3>() = qd;
+  xd.template tail<3>() = qdd;
+  if constexpr (std::is_same_v<T, double>) {
+    if (torques) {
+      torques->g = tau_g;
+      torques->ef = tau_ef;
+      torques->roll = tau_roll;
+      torques->ef_denominator = den;
+      torques->lock = Eigen::Vector3d(0.0, 0.0, lambda);
+      torques->dcp = Ms * qdd + cstar;
+    }
+  }
+}
+
+template void Biped3dSystem::rhs_perturbed<double>(double, const StateT<double>&, const Mode&, StateT<double>&,
+                                                   Biped3dTorques*) const;
+template void Biped3dSystem::rhs_perturbed<ceres::Jet<double, 6>>(double, const StateT<ceres::Jet<double, 6>>&,
+                                                                  const Mode&, StateT<ceres::Jet<double, 6>>&,
+                                                                  Biped3dTorques*) const;
 
 std::vector<std::string> Biped3dSystem::channel_names() {
   std::vector<std::string> n;

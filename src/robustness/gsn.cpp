@@ -116,7 +116,9 @@ MeasureResult run_gsn(const Config& config, const SweepOptions&) {
   const double gl = std::sqrt(sum_lin), gs = std::sqrt(sum_sim);
   r.summary["reference"] = reference_json(c);
   r.summary["disturbance"] = kind;
-  r.summary["units"] = push ? "indicators per N s of push" : "indicators per m of landing height";
+  r.summary["units"] = push ? "s and m per N s of push"
+                             : (c.spec.model_type == "simplest_walker" ? "sqrt(l/g) and l per l of landing height"
+                                                                       : "s and m per m of landing height");
   if (push) {
     r.summary["push_time"] = c.spec.push.time();
     r.summary["direction"] = {c.spec.push.direction[0], c.spec.push.direction[1], c.spec.push.direction[2]};

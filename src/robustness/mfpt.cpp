@@ -8,20 +8,25 @@
 // from Wilson-Hilferty bounds on F (exact enough for F >= 5).
 //
 // Markov chain: the one-step map x_{k+1} = P(x_k, h_k) on post-impact states (biped3d: mirrored to
-// the starting side, which needs a symmetric gait), with h_k the landing height of step k drawn
-// independently each step, is a Markov chain. We discretise it: states are the nodes of a mesh of d
-// (1 or 2) coordinates along the dominant eigendirections of dP/dx at the cycle, x = x* + V_d s, plus
-// an absorbing fall state; the terrain distribution becomes Q equal-probability nodes (quantile
-// midpoints). From every node and terrain node one step is simulated; the result's coordinates
-// s' = (V^-1 (x' - x*))_{1..d} are spread over the neighbouring nodes by linear (bilinear)
-// interpolation weights (clamped at the mesh border), or go to the fall state. The expected steps
-// before absorption m solve (I - T) m = T 1 (T: transitions between mesh nodes); the answer is m at
-// the cycle's node. The mesh spans +- mesh_sigmas standard deviations of the linearised stationary
-// spread of each coordinate (x_{k+1} - x* = A (x_k - x*) + b h_k).
-// Pitfall: the reduction drops the components of x' along the other eigendirections. They decay
-// like their multipliers, but each step injects a new one proportional to h_k; when they matter for
-// the next step's fall, the chain is biased (in either direction). A gait with one dominant real
-// multiplier and small others reduces well to d = 1; a complex dominant pair needs d = 2.
+// the starting side, which needs a symmetric gait), h_k the landing height of step k drawn
+// independently each step. A post-impact state after uneven ground is off the flat-ground section
+// (by a component proportional to h), so the chain state remembers the last terrain node:
+//   state (s, qp), s a node of a mesh of d = 1 or 2 coordinates along the dominant eigendirection(s)
+//   of dP/dx at the cycle (a complex pair: real and imaginary parts), qp one of Q terrain nodes,
+//   stands for x(s, qp) = P(x* + V s, h_qp), a true post-impact state (stage 1 simulates it);
+//   a step from it with terrain node q (probability 1/Q) falls or walks (stage 2 simulates it), and
+//   walks to the state (s', q) with s' = R (x(s, qp) - x*) (R: the spectral projection onto the
+//   mesh modes), spread over the neighbouring mesh nodes by (bi)linear weights; outside the mesh
+//   counts as a fall, plus an absorbing fall state. The walk starts on the cycle, x*.
+// The expected steps before absorption m solve (I - T) m = T 1. The mesh spans +- mesh_sigmas
+// standard deviations of the linearised stationary spread (x_{k+1} - x* = A (x_k - x*) + b h_k).
+// Terrain nodes: conditional means of Q equal-probability bins.
+// Pitfalls (measured on the simplest walker, height sd 3e-4, Monte Carlo 24.5 [22.8, 26.3] steps):
+// both discretisations bias the answer and partly cancel. A coarse mesh spreads probability
+// (interpolation adds variance): 22.1, 23.0, 24.8, 26.3, 27.4 steps for 21, 25, 27, 31, 41 nodes per
+// axis at Q = 11; few terrain nodes cut the tails: Q = 21 gives about 2 steps less than Q = 11. The
+// reduction itself drops the state's deviation off the mesh plane before each step (first order in
+// the non-mesh multipliers, 0 for the structural ones).
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
@@ -56,24 +61,23 @@ double normal_quantile(double p) {
          (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
 }
 
-// Terrain nodes and weights: Gauss quadrature of the height distribution (Golub-Welsch): Hermite for
-// the normal (exact for polynomials of degree 2Q - 1, and nodes out to the tails, where falls come
-// from: equal-probability quantile midpoints stop at ~1.7 sd for Q = 11 and lengthen the first-
-// passage time), Legendre for the uniform.
-void terrain_nodes(double sd, bool uniform, int Q, std::vector<double>& h, std::vector<double>& w) {
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(Q, Q);
-  for (int k = 1; k < Q; ++k) {
-    const double b = uniform ? k / std::sqrt(4.0 * k * k - 1.0) : std::sqrt(double(k));
-    J(k, k - 1) = J(k - 1, k) = b;
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(J);
-  h.resize(static_cast<size_t>(Q));
-  w.resize(static_cast<size_t>(Q));
+// Terrain nodes: Q bins of equal probability 1/Q, each represented by its conditional mean (which
+// keeps the mean and puts the outer nodes further out than bin midpoints: falls come from the
+// tails). Gauss quadrature would be exact for smooth integrands, but a fall is an indicator of h.
+std::vector<double> terrain_nodes(double sd, bool uniform, int Q) {
+  std::vector<double> h(static_cast<size_t>(Q));
+  const double phi0 = 1.0 / std::sqrt(2.0 * M_PI);
+  auto pdf = [&](double z) { return std::isfinite(z) ? phi0 * std::exp(-0.5 * z * z) : 0.0; };
   for (int q = 0; q < Q; ++q) {
-    const double x = es.eigenvalues()[q], v0 = es.eigenvectors()(0, q);
-    h[q] = uniform ? std::sqrt(3.0) * sd * x : sd * x;
-    w[q] = v0 * v0;  // the weights sum to 1 (the measure's total mass)
+    if (uniform) {
+      h[q] = std::sqrt(3.0) * sd * (2.0 * (q + 0.5) / Q - 1.0);  // bins of a uniform: midpoints are the means
+      continue;
+    }
+    const double za = q == 0 ? -INFINITY : normal_quantile(double(q) / Q);
+    const double zb = q == Q - 1 ? INFINITY : normal_quantile(double(q + 1) / Q);
+    h[q] = sd * (pdf(za) - pdf(zb)) * Q;  // E[z | za < z < zb] = (pdf(za) - pdf(zb)) / (1 / Q)
   }
+  return h;
 }
 
 // Wilson-Hilferty quantile of a chi-square with k degrees of freedom.
@@ -160,6 +164,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
   const bool complex_dominant = std::abs(lam.imag()) > 1e-9 * std::max(1.0, std::abs(lam));
   MeshGeometry geo;
   geo.d = static_cast<int>(config.integer("robustness.mfpt.mesh_dims"));
+  if (geo.d == 0) geo.d = complex_dominant ? 2 : 1;
   geo.n = static_cast<int>(config.integer("robustness.mfpt.mesh"));
   if (geo.n % 2 == 0) ++geo.n;  // a node on the cycle
   if (complex_dominant && geo.d == 1)
@@ -185,8 +190,6 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
   }
   for (int i = 0; i < N; ++i) geo.multiplier_abs.push_back(std::abs(es.eigenvalues()[i]));
   std::sort(geo.multiplier_abs.rbegin(), geo.multiplier_abs.rend());
-  // projector onto the modes left out of the mesh (along the mesh modes)
-  const Eigen::MatrixXd off_mesh = Eigen::MatrixXd::Identity(N, N) - geo.V * geo.R;
   // linearised stationary covariance of the mesh coordinates: S = L S L^T + beta beta^T sd^2
   const Eigen::MatrixXd Ld = geo.R * A * geo.V;
   const Eigen::VectorXd bd = geo.R * bh;
@@ -205,8 +208,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
     }
     geo.half.assign(static_cast<size_t>(geo.d), 0.0);
     for (int k = 0; k < geo.d; ++k) geo.half[k] = sigmas * std::sqrt(std::max(Sg(k, k), 1e-300));
-    std::vector<double> hq, pq;
-    terrain_nodes(sd, c.spec.terrain_uniform, Q, hq, pq);
+    const std::vector<double> hq = terrain_nodes(sd, c.spec.terrain_uniform, Q);
     const long nodes = geo.nodes();
     DisturbanceSpec spec = c.spec;
     spec.terrain_height_sd = sd;
@@ -323,7 +325,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
         }
         if (outside) ++outside_count;
         for (long q = 0; q < Q; ++q) {
-          const double p = pq[static_cast<size_t>(q)];
+          const double p = 1.0 / Q;
           if (!steps.records[st * Q + q]["fall"].is_null() || outside) {
             ++falls;
             continue;

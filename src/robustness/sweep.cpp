@@ -124,18 +124,21 @@ SweepResult run_sweep(long samples, const TaskFactory& make_task, const SweepOpt
   std::vector<char> done(static_cast<size_t>(samples), 0);
 
   int fd = -1;
-  if (!o.journal.empty()) {
-    make_parent_directories(o.journal);
-    const long valid = read_journal(o.journal, o, samples, res.records, done, res.resumed);
-    fd = ::open(o.journal.c_str(), O_WRONLY | O_CREAT, 0644);
-    if (fd < 0) throw std::runtime_error("cannot open the journal " + o.journal);
+  const std::string journal =
+      o.journal.empty() || o.ranks == 1 ? o.journal
+                                        : o.journal + ".rank" + std::to_string(o.rank) + "of" + std::to_string(o.ranks);
+  if (!journal.empty()) {
+    make_parent_directories(journal);
+    const long valid = read_journal(journal, o, samples, res.records, done, res.resumed);
+    fd = ::open(journal.c_str(), O_WRONLY | O_CREAT, 0644);
+    if (fd < 0) throw std::runtime_error("cannot open the journal " + journal);
     if (valid < 0) {
-      if (::ftruncate(fd, 0) != 0) throw std::runtime_error("cannot truncate " + o.journal);
+      if (::ftruncate(fd, 0) != 0) throw std::runtime_error("cannot truncate " + journal);
       ::lseek(fd, 0, SEEK_SET);
-      if (!write_all(fd, header_line(o, samples))) throw std::runtime_error("cannot write the journal " + o.journal);
+      if (!write_all(fd, header_line(o, samples))) throw std::runtime_error("cannot write the journal " + journal);
       ::fsync(fd);
     } else {
-      if (::ftruncate(fd, valid) != 0) throw std::runtime_error("cannot truncate " + o.journal);
+      if (::ftruncate(fd, valid) != 0) throw std::runtime_error("cannot truncate " + journal);
       ::lseek(fd, valid, SEEK_SET);
     }
   }
@@ -158,7 +161,7 @@ SweepResult run_sweep(long samples, const TaskFactory& make_task, const SweepOpt
   std::condition_variable cv;
   std::exception_ptr error;
   auto last_sync = clock::now();
-  int running = threads;
+  int running = limit > 0 ? threads : 0;
 
   auto worker = [&]() {
     try {
@@ -173,7 +176,7 @@ SweepResult run_sweep(long samples, const TaskFactory& make_task, const SweepOpt
         std::lock_guard<std::mutex> lock(mu);
         if (fd >= 0) {
           if (!write_all(fd, record_line(i, text))) {
-            if (!error) error = std::make_exception_ptr(std::runtime_error("cannot write the journal " + o.journal));
+            if (!error) error = std::make_exception_ptr(std::runtime_error("cannot write the journal " + journal));
             abort = true;
             break;
           }
@@ -225,9 +228,10 @@ SweepResult run_sweep(long samples, const TaskFactory& make_task, const SweepOpt
   }
   if (error) std::rethrow_exception(error);
   res.computed = finished;
+  if (o.merge) o.merge(res.records);
   res.complete = true;
   for (long i = 0; i < samples; ++i)
-    if (i % o.ranks == o.rank && !done[i]) res.complete = false;
+    if (res.records[i].is_null()) res.complete = false;
   res.seconds = std::chrono::duration<double>(clock::now() - t0).count();
   return res;
 }

@@ -32,6 +32,11 @@ struct SweepOptions {
   std::string label;         // shown in the progress line
   long stop_after = -1;      // testing: stop after this many newly computed samples, as a kill would
   int rank = 0, ranks = 1;   // MPI: this process computes the samples i with i % ranks == rank
+  // Several processes (MPI): called on every rank after its samples are done, with the records (null
+  // where another rank computed them); must leave every rank with all records. The library knows no
+  // MPI; the command line supplies an allgather (apps/commands_robustness.cpp). Each rank journals to
+  // its own file, "<journal>.rank<r>of<n>".
+  std::function<void(std::vector<nlohmann::json>& records)> merge;
 };
 
 struct SweepResult {

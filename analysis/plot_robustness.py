@@ -1,0 +1,150 @@
+#!/usr/bin/python3
+"""Figures from `stridemap robustness CONFIG --measure NAME --out DIR`.
+
+Usage: /usr/bin/python3 analysis/plot_robustness.py DIR
+For each result in DIR it writes a figure (.png and .svg):
+  push_map.json   -> push_map:   survival map over push magnitude and phase (cells: steps walked, the fall
+                                 label where the walker fell; a line at the largest push survived from 0);
+  push_limit.json -> push_limit: largest tolerated push against phase, one line per direction, with the
+                                 bisection bracket;
+  basin.json      -> basin:      basin of attraction slice (converged, walking, fallen by label);
+  mfpt.json       -> mfpt:       mean first-passage time against terrain roughness, Markov chain and Monte
+                                 Carlo with its confidence interval (log scale).
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+
+FALLS = ["hip_too_low", "roll_limit", "no_heel_strike", "invalid_impact", "integrator_error", "non_finite"]
+FALL_COLOURS = ["tab:red", "tab:orange", "tab:purple", "tab:brown", "tab:gray", "black"]
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def save(fig, d, name):
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(d, f"{name}.{ext}"), dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+
+def push_map(d, j):
+    s, recs = j["summary"], j["records"]
+    mags, phases = s["magnitudes"], s["phases"]
+    steps_req = s["steps_required"]
+    grid = [[0.0] * len(mags) for _ in phases]
+    label = [[""] * len(mags) for _ in phases]
+    for r in recs:
+        ip, im = phases.index(r["phase"]), mags.index(r["magnitude"])
+        grid[ip][im] = r["steps"]
+        label[ip][im] = "" if r["survived"] else r["outcome"]
+    fig, ax = plt.subplots(figsize=(1.2 + 0.7 * len(mags), 1.2 + 0.6 * len(phases)))
+    im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis", vmin=0, vmax=steps_req)
+    ax.set_xticks(range(len(mags)), [f"{m:g}" for m in mags])
+    ax.set_yticks(range(len(phases)), [f"{p:g}" for p in phases])
+    for ip in range(len(phases)):
+        for imag in range(len(mags)):
+            if label[ip][imag]:
+                ax.text(imag, ip, label[ip][imag].replace("_", "\n"), ha="center", va="center", fontsize=6, color="w")
+    direction = s.get("direction", [1, 0, 0])
+    ax.set_xlabel(f"push magnitude [N s], direction ({direction[0]:g}, {direction[1]:g}, {direction[2]:g})")
+    ax.set_ylabel("phase of the step")
+    ax.set_title(f"steps walked (of {steps_req}) after a push at step {s.get('pushed_step', 0)}")
+    fig.colorbar(im, ax=ax, label="steps walked")
+    save(fig, d, "push_map")
+
+
+def push_limit(d, j):
+    recs = [r for r in j["records"] if r]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for name in sorted({r["direction"] for r in recs}, key=lambda n: [r["direction"] for r in recs].index(n)):
+        rs = sorted((r for r in recs if r["direction"] == name), key=lambda r: r["phase"])
+        ph = [r["phase"] for r in rs]
+        lo = [r["survived"] if r["survived"] is not None else 0.0 for r in rs]
+        hi = [r["fell"] if r["fell"] is not None else float("nan") for r in rs]
+        line, = ax.plot(ph, lo, "o-", label=name)
+        ax.fill_between(ph, lo, hi, color=line.get_color(), alpha=0.25)
+    ax.set_xlabel("phase of the step")
+    ax.set_ylabel("largest push survived [N s]")
+    ax.set_title(f"push limit (survive {j['summary']['steps_required']} steps)")
+    ax.legend()
+    save(fig, d, "push_limit")
+
+
+def basin(d, j):
+    s, recs = j["summary"], j["records"]
+    n = s["cells"]
+    lo1, hi1, lo2, hi2 = s["range"]
+    cats = ["converged", "walking"] + FALLS
+    grid = [[0] * n for _ in range(n)]
+    for r in recs:
+        if r["converged"]:
+            c = 0
+        elif r["survived"]:
+            c = 1
+        else:
+            c = cats.index(r["outcome"]) if r["outcome"] in cats else len(cats) - 1
+        grid[r["i2"]][r["i1"]] = c
+    cmap = ListedColormap(["tab:green", "yellowgreen"] + FALL_COLOURS)
+    fig, ax = plt.subplots(figsize=(6, 5))
+    dx, dy = (hi1 - lo1) / max(n - 1, 1) / 2, (hi2 - lo2) / max(n - 1, 1) / 2
+    ax.imshow(grid, origin="lower", aspect="auto", cmap=cmap, vmin=-0.5, vmax=len(cats) - 0.5,
+              extent=[lo1 - dx, hi1 + dx, lo2 - dy, hi2 + dy], interpolation="nearest")
+    ax.plot([0], [0], "w+", ms=12)
+    used = sorted({v for row in grid for v in row})
+    handles = [plt.Rectangle((0, 0), 1, 1, color=cmap(v)) for v in used]
+    ax.legend(handles, [cats[v] for v in used], fontsize=7, loc="upper right")
+    ax.set_xlabel(f"offset of {s['axes'][0]}")
+    ax.set_ylabel(f"offset of {s['axes'][1]}")
+    ax.set_title(f"basin slice around the cycle ({s['steps_required']} steps)")
+    save(fig, d, "basin")
+
+
+def mfpt(d, j):
+    res = j["summary"]["results"]
+    r = [e["roughness"] for e in res]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    mc = [e.get("monte_carlo") for e in res]
+    lo = [e["ci"][0] if e.get("ci") else None for e in res]
+    hi = [e["ci"][1] if e.get("ci") and e["ci"][1] is not None else None for e in res]
+    pts = [(x, m, a, b) for x, m, a, b in zip(r, mc, lo, hi) if m is not None]
+    if pts:
+        ax.errorbar([p[0] for p in pts], [p[1] for p in pts],
+                    yerr=[[p[1] - p[2] for p in pts], [(p[3] if p[3] else p[1]) - p[1] for p in pts]],
+                    fmt="o", capsize=4, label=f"Monte Carlo ({100 * j['summary']['confidence']:g}% interval)")
+    mk = [(x, e["markov"]) for x, e in zip(r, res) if "markov" in e]
+    if mk:
+        ax.plot([p[0] for p in mk], [p[1] for p in mk], "s--", label="Markov chain")
+    ax.set_yscale("log")
+    ax.set_xlabel("terrain roughness: standard deviation of the landing height")
+    ax.set_ylabel("mean first-passage time [steps]")
+    ax.legend()
+    save(fig, d, "mfpt")
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    d = sys.argv[1]
+    done = []
+    for name, fn in (("push_map", push_map), ("push_limit", push_limit), ("basin", basin), ("mfpt", mfpt)):
+        path = os.path.join(d, f"{name}.json")
+        if os.path.exists(path):
+            fn(d, load(path))
+            done.append(name)
+    if not done:
+        sys.exit(f"no push_map.json, push_limit.json, basin.json or mfpt.json in {d}: "
+                 f"run `stridemap robustness CONFIG --measure NAME --out {d}` first")
+    print("wrote " + ", ".join(f"{d}/{n}.png" for n in done))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# `stridemap robustness` under MPI: 2 ranks give the files of one process, bit for bit, also when
+# resumed. Usage: mpi_test.sh MPIRUN STRIDEMAP_BINARY DATA_DIR
+set -u
+mpirun="$1"; bin="$2"; data="$3"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fails=0; passes=0
+ok() { passes=$((passes+1)); }
+bad() { echo "FAIL: $*"; fails=$((fails+1)); }
+mpi=("$mpirun" --allow-run-as-root --oversubscribe -n 2)
+for m in survival push_limit mfpt; do
+  case $m in
+    survival) args=(--set disturbance.terrain.height_sd=0.002 --set robustness.samples=9 --set robustness.steps=10) ;;
+    push_limit) args=(--set "robustness.phases=[0.3,0.6]") ;;
+    mfpt) args=(--set disturbance.terrain.height_sd=0.005 --set robustness.mfpt.mesh_dims=2 --set robustness.mfpt.mesh=7
+                --set robustness.mfpt.terrain_nodes=5 --set robustness.mfpt.samples=20) ;;
+  esac
+  "$bin" robustness "$data/compass_gait.yaml" --measure $m --threads 1 --out "$tmp/one" "${args[@]}" >/dev/null 2>&1 \
+    && ok || bad "$m, one process"
+  "${mpi[@]}" "$bin" robustness "$data/compass_gait.yaml" --measure $m --threads 1 --out "$tmp/two" "${args[@]}" \
+    >"$tmp/out" 2>&1 && ok || bad "$m, 2 ranks: $(head -c 400 "$tmp/out")"
+  for f in $m.csv $m.json; do cmp -s "$tmp/one/$f" "$tmp/two/$f" && ok || bad "$f differs between 1 process and 2 ranks"; done
+done
+# each rank journals to its own file; a rerun resumes from them and computes nothing
+ls "$tmp/two"/survival.survival.journal.rank0of2 "$tmp/two"/survival.survival.journal.rank1of2 >/dev/null 2>&1 && ok \
+  || bad "no per-rank journals"
+"${mpi[@]}" "$bin" robustness "$data/compass_gait.yaml" --measure survival --threads 1 --out "$tmp/two" \
+  --set disturbance.terrain.height_sd=0.002 --set robustness.samples=9 --set robustness.steps=10 >/dev/null 2>"$tmp/err" \
+  && grep -q " 0 samples computed" "$tmp/err" && ok || bad "rerun under MPI did not resume: $(cat "$tmp/err")"
+cmp -s "$tmp/one/survival.csv" "$tmp/two/survival.csv" && ok || bad "resumed CSV differs"
+echo "$passes passed, $fails failed"
+[ "$fails" = 0 ]
