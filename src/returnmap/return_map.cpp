@@ -5,6 +5,7 @@
 
 #include "stridemap/config/scenario.hpp"
 #include "stridemap/hybrid/simulator.hpp"
+#include "stridemap/returnmap/step_summary.hpp"
 
 namespace stridemap {
 
@@ -56,7 +57,7 @@ class ConcreteMap final : public ReturnMap {
     if (stride && k % 2 == 1) m.side = -m.side;
     const StepResult<N> r = sim_->step(State(x0), m, with_jacobian);
     ev.stats.add(r.stats);
-    ev.steps.push_back(summary(r));
+    ev.steps.push_back(summarize_step(r));
     if (r.outcome != Outcome::kWalking) {
       ev.ok = false;
       ev.outcome = r.outcome;
@@ -136,24 +137,6 @@ class ConcreteMap final : public ReturnMap {
   }
 
  private:
-  static StepSummary summary(const StepResult<N>& r) {
-    StepSummary s;
-    s.outcome = r.outcome;
-    s.detail = r.detail;
-    s.side = r.mode_start.side;
-    s.duration = r.duration;
-    s.step_length = r.step_length;
-    s.lock_time = r.lock_time;
-    s.legs_pass_time = r.arm_time;
-    s.ef_denominator_crossings = r.counter_crossings;
-    s.events = r.events;
-    s.x_start = r.x_start;
-    s.x_minus = r.x_minus;
-    s.x_plus = r.x_plus;
-    s.impulse = r.impulse;
-    s.kinetic_energy_loss = r.kinetic_energy_loss;
-    return s;
-  }
   void rebuild() {
     sc_ = build_scenario(config_);
     sim_ = std::make_unique<HybridSimulator<System>>(std::get<System>(sc_.system), sc_.integrator);

@@ -7,6 +7,7 @@
 #include "stridemap/fixedpoint/fixed_point.hpp"
 #include "stridemap/floquet/floquet.hpp"
 #include "stridemap/hybrid/simulator.hpp"
+#include "stridemap/returnmap/step_summary.hpp"
 
 namespace stridemap {
 
@@ -35,23 +36,7 @@ class ConcreteWalker final : public DisturbedWalker {
   StepSummary step(const Eigen::VectorXd& x, int side, const StepDisturbance* d) override {
     Mode m = sc_.mode0;
     m.side = side;
-    const StepResult<N> r = sim_->step(State(x), m, false, nullptr, d);
-    StepSummary s;
-    s.outcome = r.outcome;
-    s.detail = r.detail;
-    s.side = r.mode_start.side;
-    s.duration = r.duration;
-    s.step_length = r.step_length;
-    s.lock_time = r.lock_time;
-    s.legs_pass_time = r.arm_time;
-    s.ef_denominator_crossings = r.counter_crossings;
-    s.events = r.events;
-    s.x_start = r.x_start;
-    s.x_minus = r.x_minus;
-    s.x_plus = r.outcome == Outcome::kWalking ? Eigen::VectorXd(r.x_plus) : Eigen::VectorXd();
-    s.impulse = r.impulse;
-    s.kinetic_energy_loss = r.kinetic_energy_loss;
-    return s;
+    return summarize_step(sim_->step(State(x), m, false, nullptr, d));
   }
 
  private:
