@@ -4,6 +4,8 @@
 // the hip, Carnot's kinetic energy loss, the relabelling geometry, the inverse map, and validity.
 #include <gtest/gtest.h>
 
+#include <ceres/jet.h>
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <random>
@@ -402,4 +404,28 @@ TEST(SimplestWalkerImpact, BackwardMotionIsNotAValidImpact) {
   EXPECT_TRUE(sys.impact(x, Mode{}).valid);
   x[2] = 0.2;  // hip moving backwards
   EXPECT_FALSE(sys.impact(x, Mode{}).valid);
+}
+
+// The reset Jacobian by automatic differentiation equals the impact's own linear map in the rates
+// (qd+ = A(q) qd-, A from unit rates in double), at states with qd3 = 0 exactly (the hip locked).
+// Regression: Eigen's LU on Jets dropped the qd3 column's derivative at the second of these states
+// (a value exactly 0.0 with a nonzero derivative is skipped; model/dense_solve.hpp).
+TEST(Biped3dImpact, ResetJacobianIsTheImpactMatrixWhenTheHipIsLocked) {
+  using Jet = ceres::Jet<double, 6>;
+  const Biped3dSystem sys(table1(), Biped3dControl{}, FallLimits{});
+  Eigen::Matrix<double, 6, 1> a, b;
+  a << -0.00084734554795272356, 0.19134132100723597, -0.38134132092499029, 0.66292887620684693, 1.0159091368695179, 0;
+  b << -0.00084734554797502928, 0.1913413210072509, -0.38134132092499029, 0.66292887592861161, 1.0159091368695634, 0;
+  for (const auto& x : {a, b}) {
+    Eigen::Matrix<Jet, 6, 1> xj;
+    for (int i = 0; i < 6; ++i) xj[i] = Jet(x[i], i);
+    Mode m;
+    m.armed = m.locked = true;
+    const Eigen::Matrix<Jet, 6, 1> y = sys.reset<Jet>(xj, m);
+    Eigen::Matrix3d A;
+    for (int j = 0; j < 3; ++j)
+      A.col(j) = biped3d_impact<double>(sys.model(), x.head<3>(), Eigen::Vector3d::Unit(j), 1).qd_plus;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(y[3 + i].v[3 + j], A(i, j), 1e-13) << "d qd+" << i << " / d qd-" << j;
+  }
 }

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "stridemap/model/biped3d.hpp"
+#include "stridemap/model/dense_solve.hpp"
 
 namespace stridemap {
 
@@ -83,7 +84,7 @@ Biped3dImpactResult<T> biped3d_impact(const Biped3d& model, const Vec3T<T>& q, c
   Eigen::Matrix<T, 9, 1> b = Eigen::Matrix<T, 9, 1>::Zero();
   b.template segment<3>(0) = mt * Jc * qd;
   b.template segment<3>(3) = M * qd;
-  const Eigen::Matrix<T, 9, 1> sol = A.partialPivLu().solve(b);
+  const Eigen::Matrix<T, 9, 1> sol = dense_solve<T, 9>(A, b);  // not Eigen's LU on Jets: model/dense_solve.hpp
 
   Biped3dImpactResult<T> r;
   r.trailing_foot_velocity = sol.template segment<3>(0);
