@@ -41,7 +41,13 @@ int run_impact(const CommonOptions& o, const std::string& q, const std::string& 
                bool inverse);
 int run_simulate(const CommonOptions& o, long steps, const std::string& out_dir);
 int run_design(const CommonOptions& o, const std::string& free_keys, const std::string& targets, bool guess_by_sim);
-int run_analyze(const CommonOptions& o, const std::string& markdown_path, const std::string& method);
+// Fixed-point method of `analyze` (fixedpoint/fixed_point.hpp): --method, --segments, --slices.
+struct ShootingChoice {
+  std::string method;             // empty: the default (single; multiple if single fails)
+  std::string segments = "mode";  // multiple shooting: per mode or per step
+  int slices = 1;                 // multiple shooting: time slices per mode
+};
+int run_analyze(const CommonOptions& o, const std::string& markdown_path, const ShootingChoice& shooting);
 int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads);
 int run_continue(const CommonOptions& o, const std::string& key, double from, double to, long max_points,
                  const std::string& out_dir, double step, bool switch_pd);

@@ -42,12 +42,18 @@ int main(int argc, char** argv) {
   impact->add_flag("--inverse", inverse, "pre-impact rates from post-impact ones (the paper's Eq. 25)");
 
   CommonOptions an_o;
-  std::string md_path, method;
+  std::string md_path;
+  ShootingChoice shooting;
   auto* analyze = app.add_subcommand("analyze", "limit cycle, Floquet multipliers and stability report");
   add_common(analyze, an_o);
   analyze->add_option("--markdown", md_path, "also write the report as Markdown to this file");
-  analyze->add_option("--method", method, "fixed-point method: single | multiple (shooting)")
+  analyze->add_option("--method", shooting.method, "fixed-point method: single | multiple (shooting)")
       ->check(CLI::IsMember({"single", "multiple"}));
+  analyze->add_option("--segments", shooting.segments,
+                      "multiple shooting: a segment per continuous mode (the hip lock starts one) or per step")
+      ->check(CLI::IsMember({"mode", "step"}));
+  analyze->add_option("--slices", shooting.slices, "multiple shooting: time slices per mode (default 1)")
+      ->check(CLI::Range(1, 64));
 
   CommonOptions de_o;
   std::string free_keys, targets;
@@ -139,7 +145,13 @@ int main(int argc, char** argv) {
       if (rc == 0 && co_plot) plot_with_script("plot_branch.py", co_out);
       return rc;
     }
-    if (*analyze) return run_analyze(an_o, md_path, method);
+    if (*analyze) {
+      if (analyze->count("--slices") || analyze->count("--segments")) {
+        if (shooting.method == "single") throw ConfigError("--segments/--slices: need --method multiple");
+        shooting.method = "multiple";
+      }
+      return run_analyze(an_o, md_path, shooting);
+    }
     if (*model) return run_model(model_o, q, qd, side);
     if (*impact) return run_impact(impact_o, q, qd, side, inverse);
     if (*keys) {

@@ -6,6 +6,7 @@ add_executable(stridemap_tests
   test_simulation.cpp
   test_config.cpp
   test_return_map.cpp
+  test_multiple_shooting.cpp
   test_data_configs.cpp
   test_diagrams.cpp
   test_continuation.cpp

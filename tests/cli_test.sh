@@ -38,6 +38,18 @@ json_keys "$tmp/analyze.json" converged map fixed_point period multipliers trivi
 /usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/analyze.json')); sys.exit(0 if d['stable'] and d['converged'] and d['map']=='stride' else 1)" \
   && ok || bad "controlled gait not reported stable"
 
+# multiple shooting with a node per mode and time slices: the same gait, the segmentation reported
+expect_code 0 "analyze --slices 3 --json" "$bin" analyze "$data/passive_3d.yaml" --slices 3 --json
+/usr/bin/python3 - "$tmp/out" "$tmp/analyze.json" <<'PY' && ok || bad "multiple shooting per mode: other gait or segmentation"
+import json, sys
+m, s = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+sv = m["solver"]
+assert sv["method"] == "multiple" and sv["segmentation"] == "mode" and sv["segments"] == 6, sv
+assert m["converged"] and not m["stable"] and m["spectral_radius"] > 1
+PY
+expect_code 2 "--slices with single shooting" "$bin" analyze "$data/compass_gait.yaml" --method single --slices 2
+expect_err "--method multiple" "--slices needs multiple shooting"
+
 expect_code 0 "model --json" "$bin" model "$data/controlled_spline.yaml" --q 0,-0.19,0.38 --qd=-0.51,0.86,-0.4 --json
 cp "$tmp/out" "$tmp/model.json"
 json_keys "$tmp/model.json" M C g kinetic_energy potential_energy toe_height com && ok || bad "model JSON keys"

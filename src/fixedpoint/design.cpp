@@ -4,6 +4,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <cstdio>
 
 namespace stridemap {
 
@@ -140,7 +141,9 @@ DesignResult design_gait(ReturnMap& map, const Eigen::VectorXd& x_guess, const s
     res.residual = std::max(res.residual, std::abs(v - t.value));
   }
   res.converged = res.residual <= opt.tolerance;
-  res.reason = res.converged ? "converged" : "no convergence: residual " + std::to_string(res.residual) + " (" +
+  char residual[32];
+  std::snprintf(residual, sizeof residual, "%.3g", res.residual);
+  res.reason = res.converged ? "converged" : "no convergence: residual " + std::string(residual) + " (" +
                                                  summary.message + ")";
   return res;
 }

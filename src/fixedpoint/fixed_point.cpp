@@ -3,6 +3,8 @@
 
 #include <ceres/ceres.h>
 
+#include <cstdio>
+
 namespace stridemap {
 
 namespace {
@@ -33,39 +35,73 @@ class FixedPointResidual final : public ceres::CostFunction {
   int* evals_;
 };
 
-// Multiple shooting: r_k = G_k(s_k) - s_{k+1}, depending on two nodes (one when the chain has a single
-// step, where it reduces to single shooting).
-class SegmentResidual final : public ceres::CostFunction {
+// Multiple shooting, one residual block per segment j of the plan:
+//   r_j = ( x_end_j(s_j, tau_j) - s_{j+1} ;  t_end_j(s_j, tau_j) - tau_{j+1} )
+// with s the node states and tau the node step times (a node that starts a step has tau = 0 and no
+// time unknown, and no time residual points at it). A plan of one segment closes on itself.
+class ShootingResidual final : public ceres::CostFunction {
  public:
-  SegmentResidual(ReturnMap& map, int k, bool closes_on_itself, int* evaluations)
-      : map_(map), k_(k), self_(closes_on_itself), evals_(evaluations) {
-    set_num_residuals(map.dim());
-    mutable_parameter_block_sizes()->push_back(map.dim());
-    if (!self_) mutable_parameter_block_sizes()->push_back(map.dim());
+  ShootingResidual(ReturnMap& map, const ShootingSegment& seg, bool self, bool has_tau, bool next_has_tau,
+                   int* evaluations)
+      : map_(map), seg_(seg), self_(self), tau_(has_tau), next_tau_(next_has_tau), evals_(evaluations) {
+    const int n = map.dim();
+    set_num_residuals(n + (next_tau_ ? 1 : 0));
+    auto* sizes = mutable_parameter_block_sizes();
+    sizes->push_back(n);
+    if (tau_) sizes->push_back(1);
+    if (!self_) {
+      sizes->push_back(n);
+      if (next_tau_) sizes->push_back(1);
+    }
   }
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const int n = map_.dim();
-    const Eigen::Map<const Eigen::VectorXd> s(parameters[0], n);
-    const Eigen::Map<const Eigen::VectorXd> next(self_ ? parameters[0] : parameters[1], n);
-    const bool want = jacobians && (jacobians[0] || (!self_ && jacobians[1]));
-    const MapEvaluation ev = map_.evaluate_segment(k_, s, want);
+  bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
+    const int n = map_.dim(), m = num_residuals();
+    int b = 0;
+    const Eigen::Map<const Eigen::VectorXd> s(p[b++], n);
+    const double t0 = tau_ ? p[b++][0] : 0.0;
+    const int b_next = b;
+    const Eigen::Map<const Eigen::VectorXd> next(self_ ? p[0] : p[b], n);
+    const double t_next = (!self_ && next_tau_) ? p[b + 1][0] : 0.0;
+    bool want = false;
+    if (jacobians)
+      for (int i = 0; i < static_cast<int>(parameter_block_sizes().size()); ++i) want = want || jacobians[i];
+    const SegmentEvaluation ev = map_.evaluate_shooting_segment(seg_, s, t0, want);
     ++*evals_;
     if (!ev.ok) return false;
-    Eigen::Map<Eigen::VectorXd>(residuals, n) = ev.x_next - next;
+    Eigen::Map<Eigen::VectorXd> r(residuals, m);
+    r.head(n) = ev.x_end - next;
+    if (next_tau_) r[n] = ev.t_end - t_next;
+    if (!want) return true;
     using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    if (jacobians && jacobians[0]) {
-      Eigen::Map<RowMajor> J(jacobians[0], n, n);
-      J = ev.jacobian;
-      if (self_) J -= Eigen::MatrixXd::Identity(n, n);
+    if (jacobians[0]) {
+      Eigen::Map<RowMajor> J(jacobians[0], m, n);
+      J.topRows(n) = ev.dx_dx0;
+      if (self_) J.topRows(n) -= Eigen::MatrixXd::Identity(n, n);
+      if (next_tau_) J.row(n) = ev.dt_dx0;
     }
-    if (!self_ && jacobians && jacobians[1]) Eigen::Map<RowMajor>(jacobians[1], n, n) = -Eigen::MatrixXd::Identity(n, n);
+    if (tau_ && jacobians[1]) {
+      Eigen::Map<Eigen::VectorXd> J(jacobians[1], m);
+      J.head(n) = ev.dx_dt0;
+      if (next_tau_) J[n] = ev.dt_dt0;
+    }
+    if (self_) return true;
+    if (jacobians[b_next]) {
+      Eigen::Map<RowMajor> J(jacobians[b_next], m, n);
+      J.setZero();
+      J.topRows(n) = -Eigen::MatrixXd::Identity(n, n);
+    }
+    if (next_tau_ && jacobians[b_next + 1]) {
+      Eigen::Map<Eigen::VectorXd> J(jacobians[b_next + 1], m);
+      J.setZero();
+      J[n] = -1.0;
+    }
     return true;
   }
 
  private:
   ReturnMap& map_;
-  int k_;
-  bool self_;
+  ShootingSegment seg_;
+  bool self_, tau_, next_tau_;
   int* evals_;
 };
 
@@ -116,8 +152,10 @@ void finish(ReturnMap& map, const Eigen::VectorXd& x, const ceres::Solver::Summa
   }
   res.residual = (res.at.x_next - x).cwiseAbs().maxCoeff();
   res.converged = res.residual <= opt.tolerance;
+  char residual[32];
+  std::snprintf(residual, sizeof residual, "%.3g", res.residual);
   res.reason = res.converged ? "converged"
-                             : "no convergence: residual " + std::to_string(res.residual) + " after " +
+                             : "no convergence: residual " + std::string(residual) + " after " +
                                    std::to_string(res.iterations) + " iterations (" + summary.message + ")";
 }
 
@@ -138,26 +176,58 @@ FixedPointResult single_shooting(ReturnMap& map, const Eigen::VectorXd& guess, c
 FixedPointResult multiple_shooting(ReturnMap& map, const Eigen::VectorXd& guess, const FixedPointOptions& opt) {
   FixedPointResult res;
   res.method = "multiple";
-  const int k = map.steps_per_evaluation();
-  std::vector<Eigen::VectorXd> nodes(k, guess);
-  for (int i = 0; i + 1 < k; ++i) {  // initial nodes by simulation where it succeeds
-    const MapEvaluation ev = map.evaluate_segment(i, nodes[i], false);
-    nodes[i + 1] = ev.ok ? ev.x_next : nodes[i];
+  ShootingPlan plan = map.shooting_plan(guess, opt.segments, opt.slices);
+  int evals = static_cast<int>(plan.segments.size());
+  if (!plan.ok) {  // no mode sequence from the guess: one node per step still works
+    res.note = "segments per step: " + plan.detail;
+    plan = map.shooting_plan(guess, "step", 1);
+    evals += static_cast<int>(plan.segments.size());
   }
-  int evals = k;
+  const int k = static_cast<int>(plan.segments.size());
+  res.segments = k;
+  res.segmentation = plan.segments.front().end == SegmentEnd::kStep ? "step" : opt.segments;
+  std::vector<Eigen::VectorXd> nodes = plan.states;
+  std::vector<double> times = plan.times;
   ceres::Problem problem;
   for (int i = 0; i < k; ++i) {
-    if (k == 1) {
-      problem.AddResidualBlock(new SegmentResidual(map, 0, true, &evals), nullptr, nodes[0].data());
-    } else {
-      problem.AddResidualBlock(new SegmentResidual(map, i, false, &evals), nullptr, nodes[i].data(),
-                               nodes[(i + 1) % k].data());
+    const int j = (i + 1) % k;
+    const bool tau = !plan.segments[i].starts_step, next_tau = !plan.segments[j].starts_step;
+    std::vector<double*> blocks = {nodes[i].data()};
+    if (tau) blocks.push_back(&times[i]);
+    if (j != i) {
+      blocks.push_back(nodes[j].data());
+      if (next_tau) blocks.push_back(&times[j]);
     }
+    problem.AddResidualBlock(new ShootingResidual(map, plan.segments[i], j == i, tau, next_tau, &evals), nullptr,
+                             blocks);
   }
   ceres::Solver::Summary summary;
   StopAtNoiseFloor stop(opt.tolerance);
   ceres::Solve(solver_options(opt, true, &stop), &problem, &summary);
   finish(map, nodes[0], summary, evals, opt, res);
+  // The nodes match to the solver's tolerance, but a map evaluated in one piece integrates without the
+  // nodes' restarts and differs by the integration error (3e-9 for 16 segments of the controlled
+  // gait). A few single-shooting iterations from node 0, kept only if they lower the residual, make
+  // the result a fixed point of the map itself; near the cycle this is safe even when it is unstable.
+  if (res.at.ok && res.residual > 1e-12) {
+    FixedPointOptions polish = opt;
+    polish.max_iterations = 5;
+    polish.tolerance = 1e-13;  // iterate to the noise floor; acceptance below uses opt.tolerance
+    const FixedPointResult p = single_shooting(map, res.x, polish);
+    if (p.at.ok && p.residual < res.residual) {
+      char from[32];
+      std::snprintf(from, sizeof from, "%.2e", res.residual);
+      res.note += std::string(res.note.empty() ? "" : "; ") + "polished by " + std::to_string(p.iterations) +
+                  " single-shooting iteration(s) from residual " + from;
+      res.x = p.x;
+      res.at = p.at;
+      res.residual = p.residual;
+      res.converged = p.residual <= opt.tolerance;
+      res.iterations += p.iterations;
+      res.map_evaluations += p.map_evaluations;
+      if (res.converged) res.reason = "converged";
+    }
+  }
   return res;
 }
 

@@ -70,6 +70,16 @@ json control_figures(ReturnMap& map, const Eigen::VectorXd& x, double dt, double
   return out;
 }
 
+// "single shooting" or "multiple shooting (4 segments, one per mode)".
+std::string solver_description(const FixedPointResult& r) {
+  std::string s = r.method + " shooting";
+  if (r.method == "multiple")
+    s += " (" + std::to_string(r.segments) + " segments, " +
+         (r.segmentation == "step" ? std::string("one per step") : std::string("per mode")) +
+         (r.note.empty() ? "" : "; " + r.note) + ")";
+  return s;
+}
+
 }  // namespace
 
 StabilityAnalysis analyze_stability(ReturnMap& map, const AnalyzeOptions& opt) {
@@ -181,6 +191,9 @@ json report_json(const ReturnMap& map, const StabilityAnalysis& a) {
   j["verdict"] = a.verdict;
   j["explanation"] = a.explanation;
   j["solver"] = {{"method", a.fixed_point.method},
+                 {"segments", a.fixed_point.segments},
+                 {"segmentation", a.fixed_point.segmentation.empty() ? json(nullptr) : json(a.fixed_point.segmentation)},
+                 {"note", a.fixed_point.note},
                  {"residual", a.fixed_point.residual},
                  {"iterations", a.fixed_point.iterations},
                  {"map_evaluations", a.fixed_point.map_evaluations},
@@ -232,7 +245,7 @@ std::string report_markdown(const ReturnMap& map, const StabilityAnalysis& a) {
   o << "Config: `" << map.config().origin() << "`; map: " << map.kind() << " (period " << map.period() << ", "
     << map.steps_per_evaluation() << " step(s) per map); section: " << j["section"].get<std::string>() << ".\n\n";
   o << "**Verdict: " << a.verdict << "** — " << a.explanation << "\n\n";
-  o << "Solver: " << a.fixed_point.method << " shooting, residual " << a.fixed_point.residual << ", "
+  o << "Solver: " << solver_description(a.fixed_point) << ", residual " << a.fixed_point.residual << ", "
     << a.fixed_point.iterations << " iterations (" << a.fixed_point.reason << ").\n\n";
   if (!a.converged) return o.str();
   const auto names = map.coordinate_names();
@@ -272,7 +285,7 @@ std::string report_text(const ReturnMap& map, const StabilityAnalysis& a) {
   o << "stridemap analyze: " << map.model_type() << ", " << map.kind() << " map (" << map.steps_per_evaluation()
     << " step(s)), config " << map.config().origin() << "\n";
   o << "verdict: " << a.verdict << " -- " << a.explanation << "\n";
-  o << "solver: " << a.fixed_point.method << " shooting, residual " << a.fixed_point.residual << ", "
+  o << "solver: " << solver_description(a.fixed_point) << ", residual " << a.fixed_point.residual << ", "
     << a.fixed_point.iterations << " iterations; " << a.fixed_point.reason << "\n";
   if (!a.converged) return o.str();
   const auto names = map.coordinate_names();

@@ -78,6 +78,124 @@ class ConcreteMap final : public ReturnMap {
     return ev;
   }
 
+  SegmentEvaluation evaluate_shooting_segment(const ShootingSegment& seg, const Eigen::VectorXd& x0, double t0,
+                                              bool with_jacobian) override {
+    SegmentEvaluation ev;
+    if (seg.end == SegmentEnd::kStep) {  // a whole step (starts at step time 0)
+      const MapEvaluation m = evaluate_segment(seg.step, x0, with_jacobian);
+      ev.ok = m.ok;
+      ev.outcome = m.outcome;
+      ev.detail = m.detail;
+      ev.stats = m.stats;
+      ev.x_end = m.x_next;
+      ev.t_end = m.time;
+      if (with_jacobian && m.ok) {
+        ev.dx_dx0 = m.jacobian;
+        ev.dx_dt0 = Eigen::VectorXd::Zero(N);
+        ev.dt_dx0 = Eigen::RowVectorXd::Zero(N);
+      }
+      return ev;
+    }
+    const bool stride = sc_.map == "stride";
+    Mode m = sc_.mode0;
+    if (stride && seg.step % 2 == 1) m.side = -m.side;
+    m.armed = seg.armed;
+    m.locked = seg.locked;
+    const StepResult<N> r = sim_->segment(State(x0), m, t0, seg.end, seg.duration, with_jacobian);
+    ev.stats = r.stats;
+    ev.outcome = r.outcome;
+    ev.detail = r.detail;
+    ev.ok = r.outcome == Outcome::kWalking;
+    if (!ev.ok) return ev;
+    State x = r.x_plus;
+    Jacobian J = r.jacobian;
+    State dt0 = r.dx_dt0;
+    if (seg.end == SegmentEnd::kHeelStrike && !stride && r.mode_plus.side != sc_.mode0.side) {
+      x = System::mirror(x);
+      if (with_jacobian) {
+        J = mirror_matrix() * J;
+        dt0 = System::mirror(dt0);
+      }
+    }
+    ev.x_end = x;
+    ev.t_end = r.t_end;
+    if (with_jacobian) {
+      ev.dx_dx0 = J;
+      ev.dx_dt0 = dt0;
+      ev.dt_dx0 = r.dt_dx0;
+      ev.dt_dt0 = r.dt_dt0;
+    }
+    return ev;
+  }
+
+  ShootingPlan shooting_plan(const Eigen::VectorXd& x0, const std::string& per, int slices) override {
+    ShootingPlan plan;
+    const int n = steps_per_evaluation();
+    Eigen::VectorXd x = x0;
+    auto add = [&](const ShootingSegment& s, const Eigen::VectorXd& at, double t) {
+      plan.segments.push_back(s);
+      plan.states.push_back(at);
+      plan.times.push_back(t);
+    };
+    if (per == "step") {  // nodes by simulation where it succeeds, else the previous node
+      for (int k = 0; k < n; ++k) {
+        add(ShootingSegment{k, SegmentEnd::kStep, false, false, 0.0, true}, x, 0.0);
+        const MapEvaluation ev = evaluate_segment(k, x, false);
+        if (ev.ok) x = ev.x_next;
+      }
+      plan.ok = true;
+      return plan;
+    }
+    const bool stride = sc_.map == "stride";
+    for (int k = 0; k < n; ++k) {
+      Mode m = sc_.mode0;
+      if (stride && k % 2 == 1) m.side = -m.side;
+      const StepResult<N> r = sim_->step(State(x), m, false);
+      if (r.outcome != Outcome::kWalking) {
+        plan.detail = "the guess falls in step " + std::to_string(k + 1) + " (" + outcome_name(r.outcome) +
+                      "): no mode sequence";
+        return plan;
+      }
+      // the step's modes [a, b): before and after the hip lock
+      std::vector<std::pair<double, double>> modes;
+      if (r.lock_time >= 0.0) {
+        modes = {{0.0, r.lock_time}, {r.lock_time, r.duration}};
+      } else {
+        modes = {{0.0, r.duration}};
+      }
+      double t = 0.0;
+      for (size_t j = 0; j < modes.size(); ++j) {
+        const auto [a, b] = modes[j];
+        const bool locked = j == 1;
+        for (int i = 0; i < slices; ++i) {
+          ShootingSegment s;
+          s.step = k;
+          s.locked = locked;
+          s.starts_step = j == 0 && i == 0;
+          const double start = a + (b - a) * i / slices;
+          s.armed = locked || (r.arm_time >= 0.0 && start > r.arm_time);
+          if (i + 1 < slices) {
+            s.end = SegmentEnd::kDuration;
+            s.duration = (b - a) / slices;
+          } else {
+            s.end = locked || r.lock_time < 0.0 ? SegmentEnd::kHeelStrike : SegmentEnd::kHipLock;
+          }
+          add(s, x, s.starts_step ? 0.0 : t);
+          const SegmentEvaluation ev = evaluate_shooting_segment(s, x, s.starts_step ? 0.0 : t, false);
+          if (!ev.ok) {
+            plan.detail = "segment " + std::to_string(plan.segments.size()) + " of the guess fails (" +
+                          outcome_name(ev.outcome) + ": " + ev.detail + ")";
+            return plan;
+          }
+          x = ev.x_end;
+          t = ev.t_end;
+        }
+      }
+    }
+    plan.ok = true;
+    return plan;
+  }
+
   MapEvaluation evaluate(const Eigen::VectorXd& x0, bool with_jacobian) override {
     MapEvaluation ev;
     const int n = steps_per_evaluation();

@@ -36,7 +36,12 @@ enum class Outcome {
   kIntegratorError,   // CVODES reported an error
   kInvalidImpact,     // negative normal impulse or trailing foot pulled into the ground
   kNonFinite,         // a state or a torque became NaN or infinite
+  kModeSequence,      // a shooting segment met another event than the one that ends it
 };
+
+// How a simulation segment ends (HybridSimulator::step and ::segment): a whole step (through the hip
+// lock), or a shooting segment that ends at the hip lock, at heel strike, or after a fixed duration.
+enum class SegmentEnd { kStep, kHipLock, kHeelStrike, kDuration };
 
 inline const char* outcome_name(Outcome o) {
   switch (o) {
@@ -47,6 +52,7 @@ inline const char* outcome_name(Outcome o) {
     case Outcome::kIntegratorError: return "integrator_error";
     case Outcome::kInvalidImpact: return "invalid_impact";
     case Outcome::kNonFinite: return "non_finite";
+    case Outcome::kModeSequence: return "mode_sequence_changed";
   }
   return "unknown";
 }

@@ -62,7 +62,14 @@ template <int N> struct StepResult {
   Eigen::Matrix<double, N, N> jacobian;  // d x_plus / d x_start (exact: sensitivities + saltation)
   int events = 0;                        // number of events handled (arming, lock, heel strike)
   bool push_applied = false;             // a push of the step's disturbance happened before heel strike
+  // shooting segments (HybridSimulator::segment): start and end step time, and with a Jacobian the
+  // derivatives of the end state and end time with respect to the start time and state
+  double t_start = 0.0, t_end = 0.0;
+  Eigen::Matrix<double, N, 1> dx_dt0 = Eigen::Matrix<double, N, 1>::Zero();
+  Eigen::Matrix<double, 1, N> dt_dx0 = Eigen::Matrix<double, 1, N>::Zero();
+  double dt_dt0 = 0.0;
 };
+
 
 template <class System>
 class HybridSimulator {
@@ -89,10 +96,62 @@ class HybridSimulator {
   // disturbed (x0 is then in the previous step's ground frame, see hybrid/disturbance.hpp).
   StepResult<N> step(const State& x0, const Mode& m0, bool with_jacobian = false,
                      TrajectoryRecorder* rec = nullptr, const StepDisturbance* dist = nullptr) {
+    Mode m = m0;
+    m.armed = false;
+    m.locked = false;
+    return run(x0, m, 0.0, SegmentEnd::kStep, 0.0, with_jacobian, rec, dist);
+  }
+
+  // One shooting segment (multiple shooting with a node per mode or per time slice,
+  // fixedpoint/fixed_point.hpp): from (x0, step time t0) in mode m0 (its armed and locked flags are
+  // taken as given) until
+  //   kHipLock     the hip lock (result: the locked state, qd3 = 0, and mode), or
+  //   kHeelStrike  heel strike (result: the post-impact state and mode), or
+  //   kDuration    step time t0 + duration (events other than arming and falls are ignored: the
+  //                segment stays in its mode).
+  // A lock or heel strike other than the one that ends the segment is a change of the mode sequence
+  // and fails the segment. With a Jacobian, also the derivatives with respect to the start time
+  // (time-dependent controllers): with Phi = dx(t)/dx0, dx(t)/dt0 = -Phi f(t0, x0); at an event,
+  // P = I - f- grad_h^T / (grad_h . f-), dx_end/dx0 = D P Phi, dx_end/dt0 = -D P Phi f0,
+  // dt_end/dx0 = -grad_h^T Phi / (grad_h . f-), dt_end/dt0 = grad_h^T Phi f0 / (grad_h . f-); at a
+  // fixed duration, dx_end/dt0 = f(t_end, x_end) - Phi f0 and dt_end/dt0 = 1. Composing segments
+  // through the hip lock gives back the saltation matrix of step() (the test checks it).
+  StepResult<N> segment(const State& x0, const Mode& m0, double t0, SegmentEnd end, double duration,
+                        bool with_jacobian = false) {
+    return run(x0, m0, t0, end, duration, with_jacobian, nullptr, nullptr);
+  }
+
+  // Number of right-hand-side evaluations is in StepResult::stats.
+  static JetState seed(const State& x) {
+    JetState xj;
+    for (int i = 0; i < N; ++i) xj[i] = Jet(x[i], i);
+    return xj;
+  }
+  static Jacobian jacobian_of(const JetState& y) {
+    Jacobian J;
+    for (int i = 0; i < N; ++i) J.row(i) = y[i].v.transpose();
+    return J;
+  }
+  // Jacobian of the closed-loop vector field at (t, x) in a mode (automatic differentiation).
+  Jacobian field_jacobian(double t, const State& x, const Mode& m) const {
+    JetState xd;
+    sys_.template rhs<Jet>(t, seed(x), m, xd);
+    return jacobian_of(xd);
+  }
+  State field(double t, const State& x, const Mode& m) const {
+    State xd;
+    sys_.template rhs<double>(t, x, m, xd);
+    return xd;
+  }
+
+ private:
+  // The integration loop shared by step() and segment().
+  StepResult<N> run(const State& x0, const Mode& m0, double t0, SegmentEnd end, double duration, bool sens,
+                    TrajectoryRecorder* rec, const StepDisturbance* dist) {
     StepResult<N> res;
     res.x_start = x0;
     res.mode_start = m0;
-    const bool sens = with_jacobian;
+    res.t_start = t0;
     SystemRestore restore(*this);
     if (dist && dist->changes_system()) restore.change(*dist);
     bool push_pending = dist && dist->push;
@@ -115,10 +174,12 @@ class HybridSimulator {
     State x = x0;
     if (dist && dist->frame_rotation != 0.0) System::rotate_frame(x, dist->frame_rotation);
     mode_ = m0;
-    mode_.armed = false;
-    mode_.locked = false;
-    double t = 0.0;
-    const double t_max = sys_.falls().max_step_time;
+    double t = t0;
+    const bool timed = end == SegmentEnd::kDuration;
+    const double t_max = timed ? t0 + duration : sys_.falls().max_step_time;
+    const bool segment = end != SegmentEnd::kStep;
+    State f0 = State::Zero();
+    if (segment && sens) f0 = field(t0, x0, m0);
     if (push_pending && dist->push_time <= 0.0) {
       apply_push(x, dist->push_impulse);
       push_pending = false;
@@ -126,7 +187,7 @@ class HybridSimulator {
     }
     if (rec) start_recording(*rec);
     bool restart = true;
-    double next_sample = 0.0;
+    double next_sample = t0;
     while (true) {
       if (restart) {
         flush_stats();
@@ -155,6 +216,22 @@ class HybridSimulator {
           restart = true;
           continue;
         }
+        if (timed && t >= t_max) {  // a time slice ends: same mode, no reset
+          res.duration = t - t0;
+          res.t_end = t;
+          res.x_minus = res.x_plus = x;
+          res.mode_minus = res.mode_plus = mode_;
+          if (sens) {
+            if (!finish_sensitivities(res, t, x, Phi)) return res;
+            res.jacobian = Phi;
+            res.dx_dt0 = field(t, x, mode_) - Phi * f0;
+            res.dt_dx0.setZero();
+            res.dt_dt0 = 1.0;
+            res.has_jacobian = true;
+          }
+          flush_stats();
+          return res;
+        }
         if (t >= t_max * (1.0 - 1e-14))
           return fail(res, Outcome::kNoHeelStrike, "no heel strike within falls.max_step_time", t, x);
         continue;  // a sampling time
@@ -166,24 +243,35 @@ class HybridSimulator {
       if (found[System::kRollLimit]) return fail(res, Outcome::kRollLimit, "|q1| beyond falls.max_roll", t, x);
       int event = -1;
       for (int r : {int(System::kHeelStrike), int(System::kHipLock), int(System::kLegsPass)})
-        if (found[r]) {
+        if (found[r] && !(timed && r != System::kLegsPass)) {  // a time slice ignores lock and heel strike
           event = r;
           break;
         }
-      if (event < 0) {  // only the counter (energy-feedback denominator) crossed: the field is smooth
-        if (found[System::kCounter]) ++res.counter_crossings;
+      if (found[System::kCounter]) ++res.counter_crossings;
+      if (event < 0) continue;  // only the counter (energy-feedback denominator) crossed: the field is smooth
+      ++res.events;
+      if (event == System::kLegsPass) {
+        // Arming changes event functions only, not the vector field: no saltation (S = I) and no
+        // restart. After a root return CVODES re-evaluates every event function at the root before
+        // going on (cvRcheck2), so the new definition is picked up consistently; a function that is
+        // exactly zero there is masked until it moves away from zero.
+        mode_.armed = true;
+        res.arm_time = t;
         continue;
       }
-      if (found[System::kCounter]) ++res.counter_crossings;
-      ++res.events;
+      if ((end == SegmentEnd::kHipLock && event == System::kHeelStrike) ||
+          (end == SegmentEnd::kHeelStrike && event == System::kHipLock))
+        return fail(res, Outcome::kModeSequence,
+                    event == System::kHeelStrike ? "heel strike before the hip lock that ends the segment"
+                                                 : "hip lock before the heel strike that ends the segment",
+                    t, x);
       if (sens) {
-        double S[N * N];
-        if (!cvodes_->sensitivities(t, S)) return fail(res, Outcome::kIntegratorError, cvodes_->last_error(), t, x);
-        Phi = Eigen::Map<const Jacobian>(S);
+        if (!finish_sensitivities(res, t, x, Phi)) return res;
       }
       if (event == System::kHeelStrike) {
         const auto imp = sys_.impact(x, mode_);
-        res.duration = t;
+        res.duration = t - t0;
+        res.t_end = t;
         res.x_minus = x;
         res.mode_minus = mode_;
         res.x_plus = imp.x_plus;
@@ -196,6 +284,7 @@ class HybridSimulator {
           const JetState xj = seed(x);
           const JetState xpj = sys_.template reset<Jet>(xj, mode_);
           const Jacobian D = jacobian_of(xpj);
+          if (segment) segment_time_derivatives(res, event, t, x, mode_, Phi, f0, D);
           Phi = D * terminal_projection(event, t, x, mode_) * Phi;
           res.jacobian = Phi;
           res.has_jacobian = true;
@@ -207,20 +296,29 @@ class HybridSimulator {
         flush_stats();
         return res;
       }
-      if (event == System::kLegsPass) {
-        // Arming changes event functions only, not the vector field: no saltation (S = I) and no
-        // restart. After a root return CVODES re-evaluates every event function at the root before
-        // going on (cvRcheck2), so the new definition is picked up consistently; a function that is
-        // exactly zero there is masked until it moves away from zero.
-        mode_.armed = true;
-        res.arm_time = t;
-        continue;
-      }
       Mode after = mode_;  // hip lock: qd3 = 0 from now on
       State xa = x;
       after.locked = true;
       xa[N - 1] = 0.0;
       res.lock_time = t;
+      if (end == SegmentEnd::kHipLock) {  // the segment ends at the lock, in the locked state
+        res.duration = t - t0;
+        res.t_end = t;
+        res.x_minus = x;
+        res.mode_minus = mode_;
+        res.x_plus = xa;
+        res.mode_plus = after;
+        if (sens) {
+          Jacobian D = Jacobian::Identity();
+          D(N - 1, N - 1) = 0.0;
+          segment_time_derivatives(res, event, t, x, mode_, Phi, f0, D);
+          res.jacobian = D * terminal_projection(event, t, x, mode_) * Phi;
+          res.has_jacobian = true;
+        }
+        mode_ = after;
+        flush_stats();
+        return res;
+      }
       if (sens) Phi = saltation(event, t, x, mode_, t, xa, after, Jacobian::Identity()) * Phi;
       mode_ = after;
       x = xa;
@@ -228,30 +326,29 @@ class HybridSimulator {
     }
   }
 
-  // Number of right-hand-side evaluations is in StepResult::stats.
-  static JetState seed(const State& x) {
-    JetState xj;
-    for (int i = 0; i < N; ++i) xj[i] = Jet(x[i], i);
-    return xj;
-  }
-  static Jacobian jacobian_of(const JetState& y) {
-    Jacobian J;
-    for (int i = 0; i < N; ++i) J.row(i) = y[i].v.transpose();
-    return J;
-  }
-  // Jacobian of the closed-loop vector field at (t, x) in a mode (automatic differentiation).
-  Jacobian field_jacobian(double t, const State& x, const Mode& m) const {
-    JetState xd;
-    sys_.template rhs<Jet>(t, seed(x), m, xd);
-    return jacobian_of(xd);
-  }
-  State field(double t, const State& x, const Mode& m) const {
-    State xd;
-    sys_.template rhs<double>(t, x, m, xd);
-    return xd;
+  bool finish_sensitivities(StepResult<N>& res, double t, const State& x, Jacobian& Phi) {
+    double S[N * N];
+    if (!cvodes_->sensitivities(t, S)) {
+      fail(res, Outcome::kIntegratorError, cvodes_->last_error(), t, x);
+      return false;
+    }
+    Phi = Eigen::Map<const Jacobian>(S);
+    return true;
   }
 
- private:
+  // Start-time derivatives of an event-terminated segment (see segment()).
+  void segment_time_derivatives(StepResult<N>& res, int root, double t, const State& xm, const Mode& mm,
+                                const Jacobian& Phi, const State& f0, const Jacobian& D) const {
+    const Jet h = sys_.template guard<Jet>(root, seed(xm), mm);
+    const Eigen::Matrix<double, N, 1> grad = h.v;
+    const State fm = field(t, xm, mm);
+    const double rate = grad.dot(fm);
+    const State phi_t = -Phi * f0;  // dx(t)/dt0 at fixed t
+    res.dt_dx0 = -grad.transpose() * Phi / rate;
+    res.dt_dt0 = -grad.dot(phi_t) / rate;
+    res.dx_dt0 = D * (phi_t + fm * res.dt_dt0);
+  }
+
   // Keeps a copy of the system while a step disturbance changes it; restores it on every return.
   struct SystemRestore {
     HybridSimulator& sim;
@@ -293,7 +390,7 @@ class HybridSimulator {
     flush_stats();
     res.outcome = o;
     res.detail = detail;
-    res.duration = t;
+    res.duration = t - res.t_start;
     res.x_minus = x;
     res.mode_minus = mode_;
     return res;

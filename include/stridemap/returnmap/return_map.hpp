@@ -50,6 +50,40 @@ struct MapEvaluation {
   IntegratorStats stats;
 };
 
+// Multiple shooting with a node per mode or per time slice (fixedpoint/fixed_point.hpp). A map
+// evaluation is cut into segments; a segment starts in a given mode (armed, locked) at a step time
+// that is either 0 (the segment starts a step: the clock restarts at heel strike) or an unknown of
+// the shooting problem (after the hip lock, or inside a mode: time-dependent controllers see it).
+struct ShootingSegment {
+  int step = 0;                       // index of the step in the map's chain (support side, mirror)
+  SegmentEnd end = SegmentEnd::kStep;  // whole step, hip lock, heel strike, or after `duration`
+  bool armed = false, locked = false;  // mode at the segment's start
+  double duration = 0.0;              // kDuration: length of the time slice [s]
+  bool starts_step = true;            // starts at step time 0 (no time unknown)
+};
+
+// The segments of one evaluation and, from the guess, the nodes: state and step time at each start.
+struct ShootingPlan {
+  bool ok = false;
+  std::string detail;  // why no plan (the guess falls before the mode sequence is known)
+  std::vector<ShootingSegment> segments;
+  std::vector<Eigen::VectorXd> states;
+  std::vector<double> times;
+};
+
+struct SegmentEvaluation {
+  bool ok = false;
+  Outcome outcome = Outcome::kWalking;
+  std::string detail;
+  Eigen::VectorXd x_end;  // state at the end (after the lock or the impact and the step map's mirror)
+  double t_end = 0.0;     // step time at the end (before the clock restarts)
+  Eigen::MatrixXd dx_dx0;
+  Eigen::VectorXd dx_dt0;
+  Eigen::RowVectorXd dt_dx0;
+  double dt_dt0 = 0.0;
+  IntegratorStats stats;
+};
+
 class ReturnMap {
  public:
   virtual ~ReturnMap() = default;
@@ -64,6 +98,12 @@ class ReturnMap {
   // The k-th of the steps_per_evaluation() steps alone (k = 0 starts the map); evaluate() is their
   // composition. Multiple shooting uses one node per step.
   virtual MapEvaluation evaluate_segment(int k, const Eigen::VectorXd& x, bool jacobian) = 0;
+  // Segments of one evaluation: per = "step" (one per step) or "mode" (one per continuous mode: the
+  // hip lock starts a new one), each mode cut into `slices` time slices of equal length (from the
+  // guess). Nodes from simulating the guess.
+  virtual ShootingPlan shooting_plan(const Eigen::VectorXd& x, const std::string& per, int slices) = 0;
+  virtual SegmentEvaluation evaluate_shooting_segment(const ShootingSegment& s, const Eigen::VectorXd& x0, double t0,
+                                                      bool jacobian) = 0;
   // Number of multipliers that vanish for structural reasons at a gait with the given events
   // (image on the heel-strike guard: 1 per step map evaluation chain; hip lock: 1; simplest walker: 2).
   virtual int structural_zero_count(const MapEvaluation& at) const = 0;
