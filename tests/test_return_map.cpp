@@ -205,3 +205,17 @@ TEST(Falls, EachIsALabelledOutcome) {
   EXPECT_EQ(ev.outcome, Outcome::kRollLimit);
   EXPECT_FALSE(ev.detail.empty());
 }
+
+TEST(FiniteDifferences, SameBitsOnOneAndTwoThreads) {
+  // each perturbed evaluation is a pure function of its point: a copy of the map on another thread
+  // gives the same bits, so the Jacobian does not depend on the thread count
+  auto map = make_return_map(data("controlled_spline.yaml"));
+  const Eigen::VectorXd x = map->initial_state();
+  bool ok1 = false, ok2 = false;
+  const Eigen::MatrixXd J1 = finite_difference_jacobian(*map, x, 1e-4, &ok1, 1);
+  const Eigen::MatrixXd J2 = finite_difference_jacobian(*map, x, 1e-4, &ok2, 2);
+  ASSERT_TRUE(ok1 && ok2);
+  EXPECT_EQ((J1 - J2).cwiseAbs().maxCoeff(), 0.0);
+  auto copy = map->clone();
+  EXPECT_EQ((copy->evaluate(x, false).x_next - map->evaluate(x, false).x_next).cwiseAbs().maxCoeff(), 0.0);
+}

@@ -9,18 +9,29 @@ namespace stridemap {
 
 namespace {
 
+// The last map evaluation with a Jacobian, so that the final report of a solve does not integrate
+// the sensitivities at the same point again (one evaluation with sensitivities is ~7x one without).
+struct LastJacobianEvaluation {
+  Eigen::VectorXd x;
+  MapEvaluation ev;
+  bool valid = false;
+};
+
 // Single shooting: r(x) = P(x) - x with the exact Jacobian dP/dx - I.
 class FixedPointResidual final : public ceres::CostFunction {
  public:
-  FixedPointResidual(ReturnMap& map, int* evaluations) : map_(map), evals_(evaluations) {
+  FixedPointResidual(ReturnMap& map, int* evaluations, LastJacobianEvaluation* last)
+      : map_(map), evals_(evaluations), last_(last) {
     set_num_residuals(map.dim());
     mutable_parameter_block_sizes()->push_back(map.dim());
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const int n = map_.dim();
     const Eigen::Map<const Eigen::VectorXd> x(parameters[0], n);
-    const MapEvaluation ev = map_.evaluate(x, jacobians && jacobians[0]);
+    const bool want = jacobians && jacobians[0];
+    const MapEvaluation ev = map_.evaluate(x, want);
     ++*evals_;
+    if (want && ev.ok) *last_ = {x, ev, true};
     if (!ev.ok) return false;
     Eigen::Map<Eigen::VectorXd>(residuals, n) = ev.x_next - x;
     if (jacobians && jacobians[0]) {
@@ -33,6 +44,7 @@ class FixedPointResidual final : public ceres::CostFunction {
  private:
   ReturnMap& map_;
   int* evals_;
+  LastJacobianEvaluation* last_;
 };
 
 // Multiple shooting, one residual block per segment j of the plan:
@@ -140,11 +152,16 @@ ceres::Solver::Options solver_options(const FixedPointOptions& opt, bool sparse,
 }
 
 void finish(ReturnMap& map, const Eigen::VectorXd& x, const ceres::Solver::Summary& summary, int evals,
-            const FixedPointOptions& opt, FixedPointResult& res) {
+            const FixedPointOptions& opt, FixedPointResult& res, const LastJacobianEvaluation* last = nullptr) {
   res.iterations = static_cast<int>(summary.iterations.size()) - 1;
   res.x = x;
-  res.at = map.evaluate(x, true);
-  res.map_evaluations = evals + 1;
+  if (last && last->valid && last->x == x) {  // the same bits: the same evaluation
+    res.at = last->ev;
+    res.map_evaluations = evals;
+  } else {
+    res.at = map.evaluate(x, true);
+    res.map_evaluations = evals + 1;
+  }
   if (!res.at.ok) {
     res.reason = "the map fails at the final point: " + std::string(outcome_name(res.at.outcome)) + " (" +
                  res.at.detail + ")";
@@ -165,11 +182,12 @@ FixedPointResult single_shooting(ReturnMap& map, const Eigen::VectorXd& guess, c
   Eigen::VectorXd x = guess;
   int evals = 0;
   ceres::Problem problem;
-  problem.AddResidualBlock(new FixedPointResidual(map, &evals), nullptr, x.data());
+  LastJacobianEvaluation last;
+  problem.AddResidualBlock(new FixedPointResidual(map, &evals, &last), nullptr, x.data());
   ceres::Solver::Summary summary;
   StopAtNoiseFloor stop(opt.tolerance);
   ceres::Solve(solver_options(opt, false, &stop), &problem, &summary);
-  finish(map, x, summary, evals, opt, res);
+  finish(map, x, summary, evals, opt, res, &last);
   return res;
 }
 

@@ -2,6 +2,9 @@
 #include "stridemap/floquet/floquet.hpp"
 
 #include <algorithm>
+#include <memory>
+#include <thread>
+#include <vector>
 
 namespace stridemap {
 
@@ -36,27 +39,44 @@ FloquetResult floquet_multipliers(const Eigen::MatrixXd& J, int structural_zeros
   return f;
 }
 
-Eigen::MatrixXd finite_difference_jacobian(ReturnMap& map, const Eigen::VectorXd& x, double h, bool* ok) {
+Eigen::MatrixXd finite_difference_jacobian(ReturnMap& map, const Eigen::VectorXd& x, double h, bool* ok,
+                                           int threads) {
   const int n = map.dim();
+  // evaluation e = 4 j + 2 s + sign: coordinate j, step h_j / (1 + s), sign +/-
+  const int tasks = 4 * n;
+  std::vector<Eigen::VectorXd> images(tasks);
+  std::vector<char> good(tasks, 0);
+  auto run = [&](ReturnMap& m, int first, int stride) {
+    for (int e = first; e < tasks; e += stride) {
+      const int j = e / 4, s = (e / 2) % 2;
+      const double hj = h * std::max(1.0, std::abs(x[j])) / (1 + s);
+      Eigen::VectorXd xe = x;
+      xe[j] += (e % 2 == 0) ? hj : -hj;
+      const MapEvaluation ev = m.evaluate(xe, false);
+      good[e] = ev.ok;
+      if (ev.ok) images[e] = ev.x_next;
+    }
+  };
+  int T = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  T = std::min(T, tasks);
+  std::vector<std::unique_ptr<ReturnMap>> copies;
+  for (int t = 1; t < T; ++t) copies.push_back(map.clone());
+  std::vector<std::thread> pool;
+  for (int t = 1; t < T; ++t) pool.emplace_back(run, std::ref(*copies[t - 1]), t, T);
+  run(map, 0, T);
+  for (std::thread& th : pool) th.join();
+
   Eigen::MatrixXd J(n, n);
   if (ok) *ok = true;
-  auto central = [&](int j, double hj, Eigen::VectorXd& d) {
-    Eigen::VectorXd xp = x, xm = x;
-    xp[j] += hj;
-    xm[j] -= hj;
-    const MapEvaluation ep = map.evaluate(xp, false), em = map.evaluate(xm, false);
-    if (!ep.ok || !em.ok) return false;
-    d = (ep.x_next - em.x_next) / (2.0 * hj);
-    return true;
-  };
   for (int j = 0; j < n; ++j) {
     const double hj = h * std::max(1.0, std::abs(x[j]));
-    Eigen::VectorXd d1, d2;
-    if (!central(j, hj, d1) || !central(j, 0.5 * hj, d2)) {
+    if (!(good[4 * j] && good[4 * j + 1] && good[4 * j + 2] && good[4 * j + 3])) {
       if (ok) *ok = false;
       J.col(j).setConstant(std::numeric_limits<double>::quiet_NaN());
       continue;
     }
+    const Eigen::VectorXd d1 = (images[4 * j] - images[4 * j + 1]) / (2.0 * hj);
+    const Eigen::VectorXd d2 = (images[4 * j + 2] - images[4 * j + 3]) / hj;  // step hj / 2
     J.col(j) = (4.0 * d2 - d1) / 3.0;  // Richardson: the h^2 terms cancel
   }
   return J;

@@ -20,6 +20,11 @@ class ConcreteMap final : public ReturnMap {
 
   explicit ConcreteMap(const Config& c) : config_(c) { rebuild(); }
 
+  std::unique_ptr<ReturnMap> clone() const override {
+    auto copy = std::make_unique<ConcreteMap>(config_);
+    copy->set_integrator(sc_.integrator);
+    return copy;
+  }
   int dim() const override { return N; }
   std::string model_type() const override { return sc_.model_type; }
   std::string kind() const override { return sc_.map; }

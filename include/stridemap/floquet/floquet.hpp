@@ -43,8 +43,12 @@ struct FloquetResult {
 FloquetResult floquet_multipliers(const Eigen::MatrixXd& jacobian, int structural_zeros,
                                   const std::string& explanation = "");
 
-// Central-difference Jacobian of the map at x (fails with ok = false if a perturbed evaluation fails).
-Eigen::MatrixXd finite_difference_jacobian(ReturnMap& map, const Eigen::VectorXd& x, double h, bool* ok);
+// Central-difference Jacobian of the map at x, Richardson-extrapolated from steps h_j and h_j / 2 with
+// h_j = h max(1, |x_j|) (fails with ok = false if a perturbed evaluation fails). The 4n evaluations
+// are independent and run on `threads` threads (0: all cores), each with its own copy of the map;
+// the result does not depend on the thread count (each evaluation is a pure function of its point).
+Eigen::MatrixXd finite_difference_jacobian(ReturnMap& map, const Eigen::VectorXd& x, double h, bool* ok,
+                                           int threads = 0);
 
 // Largest distance between two multiplier sets (matched greedily by nearest value).
 double multiplier_distance(const std::vector<Multiplier>& a, const std::vector<Multiplier>& b);

@@ -90,6 +90,8 @@ class ReturnMap {
   virtual int dim() const = 0;
   virtual std::string model_type() const = 0;
   virtual std::string kind() const = 0;  // "step" or "stride"
+  // An independent copy (same config, parameters and integrator) for another thread.
+  virtual std::unique_ptr<ReturnMap> clone() const = 0;
   virtual int period() const = 0;
   virtual int steps_per_evaluation() const = 0;
   virtual std::vector<std::string> coordinate_names() const = 0;
