@@ -219,3 +219,27 @@ TEST(FiniteDifferences, SameBitsOnOneAndTwoThreads) {
   auto copy = map->clone();
   EXPECT_EQ((copy->evaluate(x, false).x_next - map->evaluate(x, false).x_next).cwiseAbs().maxCoeff(), 0.0);
 }
+
+TEST(Biped3d, SmallestMultiplierIsTheEnergyFeedbacksExponentialDecay) {
+  // Eq. (14): with tau_ef the pitch energy error decays as exp(-zeta t), but only while the hip is
+  // free (tau_ef acts at the hip; the lock overrides it). So the multiplier along the energy direction
+  // is C exp(-zeta T_free), T_free = stride time minus the locked time: d ln|lambda_min| / d zeta =
+  // -T_free (up to the slow change of C and T with zeta). Measured by central differences in zeta.
+  auto at = [](double zeta, double* t_free) {
+    Config c = data("controlled_spline.yaml");
+    c.set_value("control.energy_feedback.zeta", zeta);
+    auto map = make_return_map(c);
+    const FixedPointResult r = find_fixed_point(*map, map->initial_state());
+    EXPECT_TRUE(r.converged) << r.reason;
+    *t_free = 0.0;
+    for (const StepSummary& s : r.at.steps) *t_free += s.lock_time;  // free swing: [0, lock)
+    const FloquetResult f = floquet_multipliers(r.at.jacobian, map->structural_zero_count(r.at));
+    return f.multipliers.back().abs();
+  };
+  double t_lo = 0, t_hi = 0, t_mid = 0;
+  const double lo = at(9.5, &t_lo), hi = at(10.5, &t_hi);
+  at(10.0, &t_mid);
+  const double slope = (std::log(hi) - std::log(lo)) / 1.0;
+  EXPECT_NEAR(slope, -t_mid, 0.03 * t_mid) << "T_free = " << t_mid;
+  std::printf("d ln lambda_min / d zeta = %.4f s, free-swing time per stride %.4f s\n", slope, t_mid);
+}
