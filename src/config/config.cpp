@@ -250,6 +250,18 @@ std::vector<std::string> Config::string_list(const std::string& key) const {
   return {};
 }
 
+std::vector<std::string> Config::keys() const {
+  std::vector<std::string> k;
+  for (const auto& kv : values_) k.push_back(kv.first);
+  return k;
+}
+
+const ConfigValue& Config::value(const std::string& key) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) throw std::logic_error("internal: " + key + " is not set");
+  return it->second;
+}
+
 std::map<std::string, std::string> Config::effective_values() const {
   std::map<std::string, std::string> out;
   for (const ParamSpec& p : parameter_table()) {

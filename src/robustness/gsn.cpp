@@ -14,8 +14,8 @@
 
 namespace stridemap::robustness_detail {
 
-MeasureResult run_gsn(const Config& config, const SweepOptions&) {
-  const Context c = make_context(config, true);
+MeasureResult run_gsn(const Config& config, const SweepOptions&, const GaitReference* given) {
+  const Context c = make_context(config, true, given);
   if (!c.ref.on_cycle) throw ConfigError("robustness.start: the gait sensitivity norm is taken at the limit cycle (cycle)");
   const std::string kind = config.string("robustness.gsn.disturbance");
   const bool push = kind == "push";

@@ -22,7 +22,9 @@ struct Context {
   double tolerance = 1e-3;
 };
 
-Context make_context(const Config& config, bool need_cycle);
+// `given`: the reference found by the caller (a cycle continued along a branch), used as it is
+// (robustness.start = cycle); otherwise found from the config (find_gait_reference).
+Context make_context(const Config& config, bool need_cycle, const GaitReference* given = nullptr);
 
 // The options of one sweep (stage) of a measure: journal "<prefix>.<stage>.journal", fingerprint of
 // the measure, stage, config and the stage's own description.
@@ -43,7 +45,7 @@ struct WalkFigures {
 WalkFigures walk_from_reference(DisturbedWalker& w, const Context& c, const DisturbanceSpec& spec, std::uint64_t sample,
                                 const Eigen::VectorXd& x0, bool keep_deviations);
 
-MeasureResult run_gsn(const Config& config, const SweepOptions& sweep);
-MeasureResult run_mfpt(const Config& config, const SweepOptions& sweep);
+MeasureResult run_gsn(const Config& config, const SweepOptions& sweep, const GaitReference* given);
+MeasureResult run_mfpt(const Config& config, const SweepOptions& sweep, const GaitReference* given);
 
 }  // namespace stridemap::robustness_detail

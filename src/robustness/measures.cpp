@@ -14,14 +14,15 @@ using namespace robustness_detail;
 
 namespace robustness_detail {
 
-Context make_context(const Config& config, bool need_cycle) {
+Context make_context(const Config& config, bool need_cycle, const GaitReference* given) {
   Context c;
   c.config = config;
   c.spec = disturbance_spec(config);
   c.steps = config.integer("robustness.steps");
   c.tolerance = config.number("robustness.recovery.tolerance");
-  c.ref = find_gait_reference(config, need_cycle && config.string("robustness.start") == "cycle");
-  if (c.spec.push.nominal_step_time <= 0.0) c.spec.push.nominal_step_time = c.ref.step_time;
+  const bool cycle = need_cycle && config.string("robustness.start") == "cycle";
+  c.ref = given && cycle ? *given : find_gait_reference(config, cycle);
+  resolve_push_time(c.spec, c.ref);
   return c;
 }
 
@@ -35,7 +36,7 @@ SweepOptions stage_options(const SweepOptions& base, const std::string& measure,
   f["config"] = config.effective_values();
   f["extra"] = extra;
   o.fingerprint = f.dump();
-  o.label = measure + (stage == measure ? "" : " " + stage);
+  o.label = (base.label.empty() ? "" : base.label + ": ") + measure + (stage == measure ? "" : " " + stage);
   return o;
 }
 
@@ -118,8 +119,9 @@ TaskFactory walker_tasks(const Config& config, std::function<json(DisturbedWalke
 }
 
 // survival and recovery
-MeasureResult run_survival(const std::string& measure, const Config& config, const SweepOptions& base) {
-  const Context c = make_context(config, true);
+MeasureResult run_survival(const std::string& measure, const Config& config, const SweepOptions& base,
+                           const GaitReference* given) {
+  const Context c = make_context(config, true, given);
   const long samples = config.integer("robustness.samples");
   const bool recovery = measure == "recovery";
   const SweepResult s = run_sweep(samples,
@@ -159,8 +161,8 @@ MeasureResult run_survival(const std::string& measure, const Config& config, con
   return r;
 }
 
-MeasureResult run_push_map(const Config& config, const SweepOptions& base) {
-  const Context c = make_context(config, true);
+MeasureResult run_push_map(const Config& config, const SweepOptions& base, const GaitReference* given) {
+  const Context c = make_context(config, true, given);
   const std::vector<double> mags = config.has("robustness.push_map.magnitudes")
                                        ? config.vector("robustness.push_map.magnitudes")
                                        : std::vector<double>{0, 5, 10, 15, 20, 25, 30};
@@ -222,8 +224,8 @@ Eigen::Vector3d named_direction(const std::string& n, const DisturbanceSpec& spe
   return spec.push.direction;  // configured
 }
 
-MeasureResult run_push_limit(const Config& config, const SweepOptions& base) {
-  const Context c = make_context(config, true);
+MeasureResult run_push_limit(const Config& config, const SweepOptions& base, const GaitReference* given) {
+  const Context c = make_context(config, true, given);
   std::vector<std::string> dirs = config.string_list("robustness.directions");
   if (!config.has("robustness.directions")) dirs = {"forward", "backward", "left", "right"};
   if (c.spec.model_type != "biped3d") {
@@ -313,8 +315,8 @@ MeasureResult run_push_limit(const Config& config, const SweepOptions& base) {
   return r;
 }
 
-MeasureResult run_basin(const Config& config, const SweepOptions& base) {
-  const Context c = make_context(config, true);
+MeasureResult run_basin(const Config& config, const SweepOptions& base, const GaitReference* given) {
+  const Context c = make_context(config, true, given);
   auto walker = make_walker(config);
   const std::vector<std::string> names = walker->coordinate_names();
   std::vector<std::string> axes = config.string_list("robustness.basin.axes");
@@ -387,13 +389,14 @@ const std::vector<std::string>& measure_names() {
   return n;
 }
 
-MeasureResult run_measure(const std::string& measure, const Config& config, const SweepOptions& sweep) {
-  if (measure == "survival" || measure == "recovery") return run_survival(measure, config, sweep);
-  if (measure == "push_map") return run_push_map(config, sweep);
-  if (measure == "push_limit") return run_push_limit(config, sweep);
-  if (measure == "basin") return run_basin(config, sweep);
-  if (measure == "gsn") return run_gsn(config, sweep);
-  if (measure == "mfpt") return run_mfpt(config, sweep);
+MeasureResult run_measure(const std::string& measure, const Config& config, const SweepOptions& sweep,
+                          const GaitReference* reference) {
+  if (measure == "survival" || measure == "recovery") return run_survival(measure, config, sweep, reference);
+  if (measure == "push_map") return run_push_map(config, sweep, reference);
+  if (measure == "push_limit") return run_push_limit(config, sweep, reference);
+  if (measure == "basin") return run_basin(config, sweep, reference);
+  if (measure == "gsn") return run_gsn(config, sweep, reference);
+  if (measure == "mfpt") return run_mfpt(config, sweep, reference);
   std::string known;
   for (const auto& n : measure_names()) known += (known.empty() ? "" : ", ") + n;
   throw ConfigError("--measure: unknown measure '" + measure + "' (known: " + known + ")");

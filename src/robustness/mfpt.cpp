@@ -102,8 +102,8 @@ struct MeshGeometry {
 
 }  // namespace
 
-MeasureResult run_mfpt(const Config& config, const SweepOptions& base) {
-  const Context c = make_context(config, true);
+MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const GaitReference* given) {
+  const Context c = make_context(config, true, given);
   if (!c.ref.on_cycle) throw ConfigError("robustness.start: the first-passage time is taken from the limit cycle (cycle)");
   if (c.spec.terrain_slope_sd > 0.0)
     throw ConfigError("disturbance.terrain.slope_sd: mfpt uses landing heights only (the slope offset of a step "

@@ -83,44 +83,67 @@ double GaitReference::distance(long k, const Eigen::VectorXd& x) const {
   return (x - o).lpNorm<Eigen::Infinity>();
 }
 
-GaitReference find_gait_reference(const Config& config, bool need_cycle) {
+namespace {
+
+// The reference from x (a fixed point when `at` is given: the map evaluated there with its Jacobian;
+// x empty: the config's initial state).
+GaitReference reference_from(const Config& config, ReturnMap& map, const Eigen::VectorXd& x, const MapEvaluation* at) {
   GaitReference g;
   auto walker = make_walker(config);
-  g.x = walker->initial_state();
+  g.x = x.size() ? x : walker->initial_state();
   g.side = walker->initial_side();
-  auto map = make_return_map(config);
-  if (need_cycle) {
-    const FixedPointResult fp = find_fixed_point(*map, map->initial_state());
-    if (!fp.converged)
-      throw std::runtime_error("no limit cycle found from initial.q, initial.qd (" + fp.reason +
-                               "); set robustness.start=initial to walk from the initial state");
+  if (at) {
     g.on_cycle = true;
-    g.x = fp.x;
-    g.fixed_point_residual = fp.residual;
-    const FloquetResult fl = floquet_multipliers(fp.at.jacobian, map->structural_zero_count(fp.at));
+    g.fixed_point_residual = (at->x_next - x).cwiseAbs().maxCoeff();
+    const FloquetResult fl = floquet_multipliers(at->jacobian, map.structural_zero_count(*at));
     for (const Multiplier& m : fl.multipliers) g.multipliers.push_back(m.value);
     g.spectral_radius = fl.spectral_radius;
   }
   // One period of walking (unmirrored): the map's steps, twice for biped3d's step map (its mirror
   // hides the alternation of the support side).
-  int period = map->steps_per_evaluation();
-  if (map->model_type() == "biped3d" && map->kind() == "step") period *= 2;
-  Eigen::VectorXd x = g.x;
+  int period = map.steps_per_evaluation();
+  if (map.model_type() == "biped3d" && map.kind() == "step") period *= 2;
+  Eigen::VectorXd xk = g.x;
   int side = g.side;
   for (int k = 0; k < period; ++k) {
-    const StepSummary s = walker->step(x, side, nullptr);
+    const StepSummary s = walker->step(xk, side, nullptr);
     if (s.outcome != Outcome::kWalking)
       throw std::runtime_error(std::string("the reference gait falls at step ") + std::to_string(k + 1) + ": " +
                                outcome_name(s.outcome) + " (" + s.detail + ")");
-    x = s.x_plus;
-    if (map->model_type() == "biped3d") side = -side;
-    g.orbit.push_back(x);
+    xk = s.x_plus;
+    if (map.model_type() == "biped3d") side = -side;
+    g.orbit.push_back(xk);
     g.orbit_sides.push_back(side);
     g.step_times.push_back(s.duration);
     g.step_lengths.push_back(s.step_length);
     g.step_time += s.duration / period;
   }
   return g;
+}
+
+}  // namespace
+
+GaitReference find_gait_reference(const Config& config, bool need_cycle) {
+  auto map = make_return_map(config);
+  if (!need_cycle) return reference_from(config, *map, Eigen::VectorXd(), nullptr);
+  const FixedPointResult fp = find_fixed_point(*map, map->initial_state());
+  if (!fp.converged)
+    throw NoCycleError("no limit cycle found from initial.q, initial.qd (" + fp.reason +
+                             "); set robustness.start=initial to walk from the initial state");
+  return reference_from(config, *map, fp.x, &fp.at);
+}
+
+GaitReference gait_reference_on_cycle(const Config& config, const Eigen::VectorXd& x) {
+  auto map = make_return_map(config);
+  const MapEvaluation at = map->evaluate(x, true);
+  if (!at.ok)
+    throw std::runtime_error(std::string("the cycle's map evaluation fails: ") + outcome_name(at.outcome) + " (" +
+                             at.detail + ")");
+  return reference_from(config, *map, x, &at);
+}
+
+void resolve_push_time(DisturbanceSpec& spec, const GaitReference& ref) {
+  if (spec.push.nominal_step_time <= 0.0) spec.push.nominal_step_time = ref.step_time;
 }
 
 }  // namespace stridemap

@@ -48,6 +48,10 @@ class Config {
   void set_value(const std::string& key, const ConfigValue& v);
 
   bool has(const std::string& key) const { return values_.count(key) != 0; }
+  // The keys set in the file or by --set (sorted), one's value, and removing one (back to its default).
+  std::vector<std::string> keys() const;
+  const ConfigValue& value(const std::string& key) const;
+  void erase(const std::string& key) { values_.erase(key); }
   double number(const std::string& key) const;
   long integer(const std::string& key) const;
   std::string string(const std::string& key) const;

@@ -30,6 +30,7 @@
 
 #include "stridemap/config/config.hpp"
 #include "stridemap/robustness/sweep.hpp"
+#include "stridemap/robustness/walker.hpp"
 
 namespace stridemap {
 
@@ -46,7 +47,10 @@ const std::vector<std::string>& measure_names();
 
 // Runs a measure. `sweep.journal`, if set, is a path prefix: each sweep of the measure journals to
 // "<prefix>.<stage>.journal". ConfigError for bad input (before anything is computed).
-MeasureResult run_measure(const std::string& measure, const Config& config, const SweepOptions& sweep);
+// `reference`: the limit cycle to measure at, found by the caller (robustness/along.hpp continues it
+// along a branch); only used with robustness.start = cycle. Null: found from the config's initial state.
+MeasureResult run_measure(const std::string& measure, const Config& config, const SweepOptions& sweep,
+                          const GaitReference* reference = nullptr);
 
 // CSV of the records (columns as listed; numbers with 17 significant digits; null -> empty).
 std::string measure_csv(const MeasureResult& r);

@@ -10,6 +10,7 @@
 #include <complex>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "stridemap/hybrid/disturbance.hpp"
 #include "stridemap/hybrid/events.hpp"
 #include "stridemap/returnmap/return_map.hpp"
+#include "stridemap/robustness/disturbance.hpp"
 
 namespace stridemap {
 
@@ -70,7 +72,20 @@ struct GaitReference {
   double distance(long k, const Eigen::VectorXd& x) const;
 };
 
-// Throws std::runtime_error when no cycle is found (the message says why).
+// No limit cycle was found where one was asked for.
+struct NoCycleError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Throws NoCycleError when no cycle is found, std::runtime_error when the reference gait falls (the
+// message says why).
 GaitReference find_gait_reference(const Config& config, bool need_cycle);
+
+// The reference at a known fixed point x of the config's return map (found elsewhere, e.g. by
+// continuation): multipliers from the map's Jacobian at x, the orbit walked from x.
+GaitReference gait_reference_on_cycle(const Config& config, const Eigen::VectorXd& x);
+
+// disturbance.push.nominal_step_time = 0: the push phase refers to the reference gait's mean step time.
+void resolve_push_time(DisturbanceSpec& spec, const GaitReference& ref);
 
 }  // namespace stridemap
