@@ -1,11 +1,19 @@
 // `stridemap simulate`: walk a model for N steps from its configured initial state; report each step
 // and the outcome (walked N steps, or fell at step k with the reason); optional CSV/JSON output.
+// The config's `disturbance` section is applied step by step as the robustness measures apply it
+// (robustness/disturbance.hpp: the per-step disturbances of sample 0; a push phase refers to the
+// reference gait's step time, resolved as `stridemap robustness` resolves it). Without a disturbance
+// the walk and every output are those of an undisturbed simulation, bit for bit.
 #include <cstdio>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "cli_common.hpp"
 #include "stridemap/hybrid/walk.hpp"
+#include "stridemap/robustness/disturbance.hpp"
+#include "stridemap/robustness/walker.hpp"
 
 namespace stridemap::cli {
 
@@ -48,10 +56,51 @@ std::string csv(const TrajectoryRecorder& rec) {
 
 }  // namespace
 
+json disturbance_json(const StepDisturbance& d) {
+  json j;
+  j["ground_height"] = d.ground_height;
+  j["slope_offset"] = d.slope_offset;
+  if (d.push) {
+    j["push_time"] = d.push_time;
+    j["push_impulse"] = {d.push_impulse[0], d.push_impulse[1], d.push_impulse[2]};
+  }
+  if (d.controller_noise) {
+    j["torque_offset"] = {d.torque_offset[0], d.torque_offset[1], d.torque_offset[2]};
+    j["q_offset"] = {d.q_offset[0], d.q_offset[1], d.q_offset[2]};
+    j["qd_offset"] = {d.qd_offset[0], d.qd_offset[1], d.qd_offset[2]};
+  }
+  return j;
+}
+
+// The step disturbances of the config's section (sample 0), or none.
+std::unique_ptr<SampleDisturbances> step_disturbances(const Config& config) {
+  DisturbanceSpec spec = disturbance_spec(config);
+  if (!spec.any()) return nullptr;
+  if (spec.push.active() && spec.push.phase > 0.0 && spec.push.nominal_step_time <= 0.0) {
+    try {
+      resolve_push_time(spec, find_gait_reference(config, config.string("robustness.start") == "cycle"));
+    } catch (const std::runtime_error& e) {
+      throw ConfigError(std::string("disturbance.push.nominal_step_time: 0 refers the push phase to the reference "
+                                    "gait's step time, which cannot be found (") +
+                        e.what() + "); set it");
+    }
+  }
+  return std::make_unique<SampleDisturbances>(spec, 0);
+}
+
 int run_simulate(const CommonOptions& o, long steps_opt, const std::string& out_dir) {
-  const Scenario sc = build_scenario(load_config(o));
+  const Config config = load_config(o);
+  const Scenario sc = build_scenario(config);
   const long steps = steps_opt > 0 ? steps_opt : sc.steps;
   if (steps_opt == 0) throw ConfigError("--steps: must be at least 1");
+  const std::unique_ptr<SampleDisturbances> disturbances = step_disturbances(config);
+  std::vector<StepDisturbance> applied;
+  std::function<const StepDisturbance*(long)> disturb;
+  if (disturbances)
+    disturb = [&](long k) {
+      applied.push_back(disturbances->step(k));
+      return &applied.back();
+    };
   json report;
   std::string traj_csv, steps_csv;
   std::visit(
@@ -62,7 +111,8 @@ int run_simulate(const CommonOptions& o, long steps_opt, const std::string& out_
         TrajectoryRecorder rec;
         rec.dt = sc.sample_dt;
         const typename System::State x0 = sc.x0;
-        const WalkResult<N> w = walk(sim, x0, sc.mode0, steps, out_dir.empty() ? nullptr : &rec);
+        applied.reserve(static_cast<size_t>(steps));  // pointers into it stay valid
+        const WalkResult<N> w = walk(sim, x0, sc.mode0, steps, out_dir.empty() ? nullptr : &rec, disturb);
         report["model"] = sc.model_type;
         report["control"] = sc.control_description;
         report["config"] = o.config_path;
@@ -76,18 +126,30 @@ int run_simulate(const CommonOptions& o, long steps_opt, const std::string& out_
         sc_csv.precision(12);
         sc_csv << "step,side,outcome,duration,step_length,lock_time,ef_denominator_crossings";
         for (const auto& c : System::coordinate_names()) sc_csv << "," << c << "_plus";
+        if (disturbances) sc_csv << ",ground_height,slope_offset,push_applied";
         sc_csv << "\n";
         long total_rhs = 0;
         for (size_t k = 0; k < w.steps.size(); ++k) {
           const auto& s = w.steps[k];
           sj.push_back(step_json(s, long(k)));
+          if (disturbances) {
+            sj.back()["disturbance"] = disturbance_json(applied[k]);
+            sj.back()["push_applied"] = s.push_applied;
+          }
           total_rhs += s.stats.rhs_evals;
           sc_csv << k << "," << side_name(s.mode_start.side) << "," << outcome_name(s.outcome) << "," << s.duration
                  << "," << s.step_length << "," << s.lock_time << "," << s.counter_crossings;
           for (int i = 0; i < N; ++i) sc_csv << "," << (s.outcome == Outcome::kWalking ? s.x_plus[i] : NAN);
+          if (disturbances)
+            sc_csv << "," << applied[k].ground_height << "," << applied[k].slope_offset << "," << (s.push_applied ? 1 : 0);
           sc_csv << "\n";
         }
         report["steps"] = sj;
+        if (disturbances) {
+          const DisturbanceSpec& d = disturbances->spec();
+          report["disturbed"] = {{"sample", 0}, {"seed", d.seed}};
+          if (d.push.active()) report["disturbed"]["push_time"] = d.push.time();
+        }
         report["rhs_evaluations"] = total_rhs;
         // settling: change of the post-impact state between the last two same-side steps
         if (w.steps_completed >= 3) {
@@ -111,6 +173,13 @@ int run_simulate(const CommonOptions& o, long steps_opt, const std::string& out_
   } else {
     std::cout << "stridemap simulate: " << sc.model_type << " (" << sc.control_description << "), "
               << report["steps_completed"] << "/" << steps << " steps\n";
+    if (report.contains("disturbed")) {
+      std::cout << "disturbed by the config's disturbance section (sample 0, seed " << report["disturbed"]["seed"] << ")";
+      if (report["disturbed"].contains("push_time"))
+        std::printf(", push at t = %.6f s of step %ld", report["disturbed"]["push_time"].get<double>(),
+                    disturbances->spec().push.step);
+      std::cout << "\n";
+    }
     std::printf("%5s %6s %10s %10s %10s  %s\n", "step", "side", "time[s]", "length", "lock[s]", "post-impact state");
     for (const auto& s : report["steps"]) {
       std::printf("%5ld %6s %10.6f %10.6f %10.4f ", s["step"].get<long>(), s["side"].get<std::string>().c_str(),

@@ -74,5 +74,45 @@ src="$(cd "$data/.." && pwd)"
 /usr/bin/python3 "$src/analysis/plot_robustness.py" "$tmp/fig" >/dev/null && ok || bad "plot_robustness.py"
 for f in push_map.png push_map.svg basin.png; do [ -s "$tmp/fig/$f" ] && ok || bad "missing figure $f"; done
 
+# simulate applies the disturbance section step by step; a zero disturbance is no disturbance
+"$bin" simulate "$data/compass_gait.yaml" --steps 6 --out "$tmp/sim0" >/dev/null 2>&1 && ok || bad "simulate"
+"$bin" simulate "$data/compass_gait.yaml" --steps 6 --out "$tmp/simz" --set disturbance.push.magnitude=0 \
+  --set disturbance.height.change=0 --set disturbance.terrain.height_sd=0 --set disturbance.slope.change=0 \
+  >/dev/null 2>&1 && ok || bad "simulate with a zero disturbance"
+for f in trajectory.csv steps.csv summary.json; do
+  cmp -s "$tmp/sim0/$f" "$tmp/simz/$f" && ok || bad "simulate: a zero disturbance changes $f"
+done
+"$bin" simulate "$data/compass_gait.yaml" --steps 6 --out "$tmp/simh" --set disturbance.height.change=-0.01 \
+  --set disturbance.height.step=1 >/dev/null 2>&1 && ok || bad "simulate with a step down"
+/usr/bin/python3 - "$tmp/sim0/steps.csv" "$tmp/simh/steps.csv" <<'PY' && ok || bad "simulate: the step down is not applied at step 1"
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1])))
+b = list(csv.DictReader(open(sys.argv[2])))
+assert "ground_height" not in a[0] and float(b[1]["ground_height"]) == -0.01 and float(b[0]["ground_height"]) == 0
+assert a[0]["q_stance_plus"] == b[0]["q_stance_plus"]           # step 0 is not disturbed
+assert abs(float(a[1]["q_stance_plus"]) - float(b[1]["q_stance_plus"])) > 1e-4
+PY
+# the walk simulate shows is the robustness walker's: the same fall at the same step under the same push
+# (simulate walks from the initial state: robustness.start=initial is that walk, and the push phase
+# refers to that reference's step time in both)
+push=(--set disturbance.push.magnitude=6 --set disturbance.push.phase=0.5 --set disturbance.push.step=1
+      --set robustness.start=initial)
+"$bin" simulate "$data/compass_gait.yaml" --steps 20 --json "${push[@]}" >"$tmp/simp.json" 2>/dev/null && ok \
+  || bad "simulate with a push"
+"$bin" robustness "$data/compass_gait.yaml" --measure survival --json "${push[@]}" --set robustness.steps=20 >"$tmp/robp.json" 2>/dev/null && ok || bad "survival with a push"
+/usr/bin/python3 - "$tmp/simp.json" "$tmp/robp.json" <<'PY' && ok || bad "simulate and robustness disagree on the pushed walk"
+import json, sys
+s, r = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+rec = r["records"][0]
+assert s["outcome"] != "walking", s["outcome"]
+assert s["outcome"] == rec["outcome"] and s["steps_completed"] == rec["steps"], (s["outcome"], rec)
+assert s["disturbed"]["push_time"] == r["summary"]["push_time"]
+assert s["steps"][1]["push_applied"] and not s["steps"][0]["push_applied"]
+PY
+expect_code 2 "simulate: lateral push on a planar model" "$bin" simulate "$data/compass_gait.yaml" --out "$tmp/no3" \
+  --set disturbance.push.magnitude=1 --set "disturbance.push.direction=[0,1,0]"
+expect_err "disturbance.push.direction" "simulate: lateral push names the key"
+[ ! -e "$tmp/no3" ] && ok || bad "simulate wrote output despite a bad disturbance"
+
 echo "$passes passed, $fails failed"
 [ "$fails" = 0 ]

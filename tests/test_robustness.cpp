@@ -17,6 +17,7 @@
 #include "stridemap/config/config.hpp"
 #include "stridemap/config/scenario.hpp"
 #include "stridemap/hybrid/simulator.hpp"
+#include "stridemap/hybrid/walk.hpp"
 #include "stridemap/robustness/disturbance.hpp"
 #include "stridemap/robustness/measures.hpp"
 #include "stridemap/robustness/sweep.hpp"
@@ -268,6 +269,37 @@ TEST(Disturbance, BadInputNamesTheKey) {
   legs.set_value("disturbance.plant.length_scale", std::vector<double>{1.1, 1.0, 1.0});
   expect_key(legs, "survival", "disturbance.plant.length_scale");
   expect_key(data("compass_gait.yaml"), "nonsense", "--measure");
+}
+
+// walk() of hybrid/walk.hpp with a sample's disturbances is the robustness walker's walk, bit for bit.
+TEST(DisturbedSimulation, WalkWithDisturbancesIsTheRobustnessWalkersWalk) {
+  Config c = data("compass_gait.yaml");
+  c.set_value("disturbance.terrain.height_sd", 0.004);
+  c.set_value("disturbance.push.magnitude", 3.0);
+  c.set_value("disturbance.push.step", 2.0);
+  c.set_value("disturbance.push.nominal_step_time", 0.7);
+  const Scenario sc = build_scenario(c);
+  const DisturbanceSpec spec = disturbance_spec(c);
+  const auto& sys = std::get<CompassGaitSystem>(sc.system);
+  HybridSimulator<CompassGaitSystem> sim(sys, sc.integrator);
+  SampleDisturbances a(spec, 0), b(spec, 0);
+  const WalkResult<4> w = walk(sim, CompassGaitSystem::State(sc.x0), sc.mode0, 8, nullptr,
+                               [&](long k) { return &a.step(k); });
+  auto walker = make_walker(c);
+  std::vector<Eigen::VectorXd> xs;
+  walker->walk(sc.x0, 1, 8, [&](long k) { return &b.step(k); }, [&](long, const StepSummary& s) {
+    xs.push_back(s.x_plus);
+    return true;
+  });
+  ASSERT_EQ(w.steps.size(), xs.size());
+  EXPECT_TRUE(w.steps[2].push_applied);
+  for (size_t k = 0; k < xs.size(); ++k) {
+    if (w.steps[k].outcome != Outcome::kWalking) break;
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(w.steps[k].x_plus[i], xs[k][i]) << "step " << k;
+  }
+  // without the callback: the undisturbed walk
+  const WalkResult<4> plain = walk(sim, CompassGaitSystem::State(sc.x0), sc.mode0, 3);
+  EXPECT_NE(plain.steps[0].x_plus[0], w.steps[0].x_plus[0]);
 }
 
 // ---- sweeps: determinism, journal, resume ----

@@ -1,9 +1,12 @@
 // Many steps in a row: the walker's motion from an initial post-impact state, step after step, until
-// the requested number of steps or a labelled fall.
+// the requested number of steps or a labelled fall. Step k may be disturbed (hybrid/disturbance.hpp):
+// `disturbance(k)` gives its disturbance or nullptr; without the callback no step is disturbed.
 #pragma once
 
+#include <functional>
 #include <vector>
 
+#include "stridemap/hybrid/disturbance.hpp"
 #include "stridemap/hybrid/simulator.hpp"
 
 namespace stridemap {
@@ -17,12 +20,13 @@ template <int N> struct WalkResult {
 
 template <class System>
 WalkResult<System::N> walk(HybridSimulator<System>& sim, const typename System::State& x0, const Mode& m0, long n,
-                           TrajectoryRecorder* rec = nullptr) {
+                           TrajectoryRecorder* rec = nullptr,
+                           const std::function<const StepDisturbance*(long step)>& disturbance = {}) {
   WalkResult<System::N> w;
   typename System::State x = x0;
   Mode m = m0;
   for (long k = 0; k < n; ++k) {
-    StepResult<System::N> s = sim.step(x, m, false, rec);
+    StepResult<System::N> s = sim.step(x, m, false, rec, disturbance ? disturbance(k) : nullptr);
     w.steps.push_back(s);
     if (s.outcome != Outcome::kWalking) {
       w.outcome = s.outcome;
