@@ -9,7 +9,12 @@ For each result in DIR it writes a figure (.png and .svg):
                                  bisection bracket;
   basin.json      -> basin:      basin of attraction slice (converged, walking, fallen by label);
   mfpt.json       -> mfpt:       mean first-passage time against terrain roughness, Markov chain and Monte
-                                 Carlo with its confidence interval (log scale).
+                                 Carlo with its confidence interval (log scale);
+  MEASURE_along.json   -> MEASURE_along:   the measure's headline figures against the continued parameter
+                                 (`--along KEY=FROM:TO:COUNT`), above the cycle's spectral radius (open
+                                 markers: unstable cycle; crosses: no cycle; dashed: bifurcations located);
+  MEASURE_compare.json -> MEASURE_compare: the configs side by side (`--compare`): push limits against
+                                 phase per config and direction, or the headline figures as bars.
 """
 import json
 import os
@@ -130,6 +135,102 @@ def mfpt(d, j):
     save(fig, d, "mfpt")
 
 
+# headline figures drawn against the parameter, per measure: (figure names, axis label)
+def along_figures(measure, names):
+    if measure == "push_limit":
+        return [n for n in names if n.endswith("_min")], "largest push survived [N s]"
+    if measure in ("survival", "recovery"):
+        return ["survival_fraction", "recovered_fraction"], "fraction of the samples"
+    if measure == "gsn":
+        return ["gsn_linear", "gsn_simulated"], "gait sensitivity norm"
+    if measure == "basin":
+        return ["survived_fraction", "converged_fraction"], "fraction of the slice"
+    if measure == "push_map":
+        return ["from_zero_min"], "every push survived up to [N s] (weakest phase)"
+    if measure == "mfpt":
+        return [n for n in names if n.startswith("markov@") or n.startswith("monte_carlo@")], \
+            "mean first-passage time [steps]"
+    return names, measure
+
+
+def value(row, name):
+    v = row.get(name)
+    return float("nan") if v is None else float(v)
+
+
+def along(d, j, name):
+    s, rows, measure = j["along"], j["rows"], j["measure"]
+    key = s["key"]
+    figs, ylabel = along_figures(measure, s["figures"])
+    ok = [r for r in rows if r["status"] == "ok"]
+    fig, (ax, axr) = plt.subplots(2, 1, figsize=(6.5, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    for f in figs:
+        xs = [r["param"] for r in ok]
+        ys = [value(r, f) for r in ok]
+        line, = ax.plot(xs, ys, "o-", label=f.replace("_min", " (weakest phase; band: up to the strongest)"))
+        if measure == "push_limit":
+            hi = [value(r, f[:-4] + "_max") for r in ok]
+            ax.fill_between(xs, ys, hi, color=line.get_color(), alpha=0.15)
+        if f.startswith("monte_carlo@"):
+            at = f[len("monte_carlo"):]
+            lo = [value(r, "ci_low" + at) for r in ok]
+            up = [value(r, "ci_high" + at) for r in ok]
+            ax.fill_between(xs, lo, up, color=line.get_color(), alpha=0.2)
+    if measure == "mfpt":
+        ax.set_yscale("log")
+    failed = [r for r in rows if r["status"] != "ok"]
+    if failed:
+        ax.plot([r["param"] for r in failed], [0] * len(failed), "kx", ms=9, label="no cycle / measure failed")
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"{measure} along the branch in {key} (robustness.start = {s['start']})", fontsize=10)
+    ax.legend(fontsize=8)
+    rho = [(r["param"], r["cycle_spectral_radius"]) for r in rows if r.get("cycle_spectral_radius") is not None]
+    stable = [p for p in rho if p[1] < 1]
+    unstable = [p for p in rho if p[1] >= 1]
+    axr.plot([p[0] for p in rho], [p[1] for p in rho], "-", color="tab:gray")
+    axr.plot([p[0] for p in stable], [p[1] for p in stable], "o", color="tab:blue", label="stable")
+    axr.plot([p[0] for p in unstable], [p[1] for p in unstable], "o", mfc="none", color="tab:red", label="unstable")
+    axr.axhline(1.0, color="k", lw=0.8)
+    for b in s.get("bifurcations", []):
+        for a in (ax, axr):
+            a.axvline(b["param"], ls="--", lw=0.8, color="tab:purple")
+        axr.text(b["param"], axr.get_ylim()[1], b["type"].replace("_", " "), rotation=90, va="top", fontsize=7)
+    axr.set_xlabel(key)
+    axr.set_ylabel("spectral radius")
+    axr.legend(fontsize=8)
+    save(fig, d, name)
+
+
+def compare(d, j, name):
+    s, rows, measure = j["compare"], j["rows"], j["measure"]
+    labels = [f"{os.path.basename(r['config'])}\n({r.get('reference', r['status'])})" for r in rows]
+    if measure == "push_limit":
+        fig, ax = plt.subplots(figsize=(6.5, 4))
+        styles = ["-", "--", ":", "-."]
+        for ic, r in enumerate(rows):
+            recs = [x for x in r.get("records", []) if x]
+            for idir, dname in enumerate(dict.fromkeys(x["direction"] for x in recs)):
+                rs = sorted((x for x in recs if x["direction"] == dname), key=lambda x: x["phase"])
+                ax.plot([x["phase"] for x in rs], [x["survived"] or 0.0 for x in rs], "o" + styles[ic % 4],
+                        color=f"C{idir}", label=f"{os.path.basename(r['config'])}: {dname}")
+        ax.set_xlabel("phase of the step")
+        ax.set_ylabel("largest push survived [N s]")
+        ax.set_title("push limits side by side")
+        ax.legend(fontsize=7)
+        save(fig, d, name)
+        return
+    figs = [f for f in s["figures"] if any(isinstance(r.get(f), (int, float)) and not isinstance(r.get(f), bool)
+                                           for r in rows)][:6]
+    fig, axes = plt.subplots(1, max(len(figs), 1), figsize=(2.6 * max(len(figs), 1) + 1, 3.8), squeeze=False)
+    for ax, f in zip(axes[0], figs):
+        ax.bar(range(len(rows)), [value(r, f) for r in rows], color=[f"C{i}" for i in range(len(rows))])
+        ax.set_xticks(range(len(rows)), labels, fontsize=7)
+        ax.set_title(f, fontsize=9)
+    fig.suptitle(f"{measure} side by side, disturbances of {os.path.basename(s['disturbances_from'])}")
+    fig.tight_layout()
+    save(fig, d, name)
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -140,8 +241,13 @@ def main():
         if os.path.exists(path):
             fn(d, load(path))
             done.append(name)
+    for f in sorted(os.listdir(d)):
+        for kind, fn in (("_along.json", along), ("_compare.json", compare)):
+            if f.endswith(kind):
+                fn(d, load(os.path.join(d, f)), f[:-5])
+                done.append(f[:-5])
     if not done:
-        sys.exit(f"no push_map.json, push_limit.json, basin.json or mfpt.json in {d}: "
+        sys.exit(f"no push_map.json, push_limit.json, basin.json, mfpt.json, *_along.json or *_compare.json in {d}: "
                  f"run `stridemap robustness CONFIG --measure NAME --out {d}` first")
     print("wrote " + ", ".join(f"{d}/{n}.png" for n in done))
 

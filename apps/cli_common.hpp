@@ -42,7 +42,8 @@ int run_impact(const CommonOptions& o, const std::string& q, const std::string& 
 int run_simulate(const CommonOptions& o, long steps, const std::string& out_dir);
 int run_design(const CommonOptions& o, const std::string& free_keys, const std::string& targets, bool guess_by_sim);
 int run_analyze(const CommonOptions& o, const std::string& markdown_path, const std::string& method);
-int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads);
+int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads,
+                   const std::string& along = "", const std::vector<std::string>& compare = {}, bool plot = false);
 int run_continue(const CommonOptions& o, const std::string& key, double from, double to, long max_points,
                  const std::string& out_dir, double step, bool switch_pd);
 int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, const std::string& out_dir,

@@ -12,6 +12,7 @@
 #endif
 
 #include "cli_common.hpp"
+#include "stridemap/robustness/along.hpp"
 #include "stridemap/robustness/disturbance.hpp"
 #include "stridemap/robustness/measures.hpp"
 
@@ -75,6 +76,74 @@ void print_text(const MeasureResult& r) {
   if (!r.complete) std::printf("incomplete: rerun the same command to continue\n");
 }
 
+std::string cell(const json& v) {
+  char b[40];
+  if (v.is_number()) {
+    std::snprintf(b, sizeof b, "%.6g", v.get<double>());
+    return b;
+  }
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_string()) return v.get<std::string>();
+  return "-";
+}
+
+// A table (along a branch / side by side): the first columns, then the headline figures.
+void print_table(const MeasureTable& t, const std::vector<std::string>& first, const char* title) {
+  std::printf("stridemap robustness: %s %s\n", t.measure.c_str(), title);
+  std::vector<std::string> cols = first;
+  // the per-phase figures (NAME@PHASE) are in the CSV and JSON; on a terminal only when they are few
+  const bool all = t.summary["figures"].size() <= 8;
+  for (const json& f : t.summary["figures"])
+    if (all || f.get<std::string>().find('@') == std::string::npos) cols.push_back(f.get<std::string>());
+  std::vector<size_t> width;
+  for (const std::string& c : cols) {
+    size_t w = c.size();
+    for (const json& row : t.rows) w = std::max(w, cell(row.contains(c) ? row[c] : json()).size());
+    width.push_back(std::min<size_t>(w, 40));
+  }
+  for (size_t i = 0; i < cols.size(); ++i) std::printf("%s%-*s", i ? "  " : "", int(width[i]), cols[i].c_str());
+  std::printf("\n");
+  for (const json& row : t.rows) {
+    for (size_t i = 0; i < cols.size(); ++i)
+      std::printf("%s%-*s", i ? "  " : "", int(width[i]), cell(row.contains(cols[i]) ? row[cols[i]] : json()).c_str());
+    std::printf("\n");
+  }
+  for (const json& row : t.rows)
+    if (row.contains("detail"))
+      std::printf("  %s: %s\n", cell(row.contains("config") ? row["config"] : row["param"]).c_str(),
+                  row["detail"].get<std::string>().c_str());
+  if (t.summary.contains("bifurcations"))
+    for (const json& b : t.summary["bifurcations"])
+      std::printf("  %s at %s = %.10g\n", b["type"].get<std::string>().c_str(), t.summary["key"].get<std::string>().c_str(),
+                  b["param"].get<double>());
+  if (!t.complete) std::printf("incomplete: rerun the same command to continue\n");
+}
+
+// --along KEY=FROM:TO:COUNT as the robustness.along.* keys.
+void apply_along(Config& c, const std::string& along) {
+  const size_t eq = along.find('=');
+  const std::string usage = "--along: expected KEY=FROM:TO:COUNT (e.g. ground.slope=0.03:0.07:5), got '" + along + "'";
+  if (eq == std::string::npos || eq == 0) throw ConfigError(usage);
+  std::vector<std::string> parts;
+  std::string rest = along.substr(eq + 1);
+  for (size_t p; (p = rest.find(':')) != std::string::npos; rest = rest.substr(p + 1)) parts.push_back(rest.substr(0, p));
+  parts.push_back(rest);
+  if (parts.size() != 3) throw ConfigError(usage);
+  c.set_value("robustness.along.key", along.substr(0, eq));
+  const char* keys[] = {"robustness.along.from", "robustness.along.to", "robustness.along.count"};
+  for (int i = 0; i < 3; ++i) {
+    size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(parts[i], &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != parts[i].size()) throw ConfigError(usage + ": '" + parts[i] + "' is not a number");
+    c.set_value(keys[i], v);
+  }
+}
+
 // MPI (optional, CMake option STRIDEMAP_WITH_MPI): started by mpirun (its environment variables
 // tell), the ranks share the samples (i % ranks == rank), exchange their records after every sweep
 // (allgather) and rank 0 alone prints and writes. Without mpirun, no MPI at all.
@@ -125,11 +194,26 @@ struct MpiSession {
 
 }  // namespace
 
-int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads) {
+int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads,
+                   const std::string& along, const std::vector<std::string>& compare, bool plot) {
   MpiSession mpi;
-  const Config config = load_config(o);
+  Config config = load_config(o);
+  if (!along.empty()) apply_along(config, along);
+  if (plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
   build_scenario(config);     // model checks first: bad input fails before anything is written
   disturbance_spec(config);
+  const AlongSpec along_keys = along_spec(config);
+  std::vector<std::pair<std::string, Config>> configs;
+  if (!compare.empty()) {
+    if (along_keys.active())
+      throw ConfigError("--compare: not together with --along (robustness.along.key); run them apart");
+    configs.emplace_back(o.config_path, config);
+    for (const std::string& path : compare) {
+      CommonOptions other = o;
+      other.config_path = path;
+      configs.emplace_back(path, load_config(other));  // the same --set overrides
+    }
+  }
   SweepOptions sweep;
   sweep.threads = threads;
   sweep.rank = mpi.rank;
@@ -137,37 +221,72 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
   if (mpi.size > 1) sweep.merge = [&mpi](std::vector<json>& records) { mpi.allgather(records); };
   sweep.progress = mpi.rank == 0 && isatty(STDERR_FILENO) != 0;
   if (!out_dir.empty()) sweep.journal = out_dir + "/" + measure;
+  const std::string mode = along_keys.active() ? "along" : !compare.empty() ? "compare" : "";
   MeasureResult r;
+  MeasureTable table;
   try {
-    r = run_measure(measure, config, sweep);
+    if (mode == "along") {
+      table = run_along(measure, config, sweep);
+    } else if (mode == "compare") {
+      table = run_compare(measure, configs, sweep);
+    } else {
+      r = run_measure(measure, config, sweep);
+    }
   } catch (const ConfigError&) {
     throw;  // the same on every rank
   } catch (...) {
     mpi.abort();
     throw;
   }
-  if (mpi.rank != 0) return r.complete ? 0 : 1;
+  const bool complete = mode.empty() ? r.complete : table.complete;
+  if (mpi.rank != 0) return complete ? 0 : 1;
   if (!out_dir.empty())
-    std::fprintf(stderr, "stridemap robustness: %ld samples computed, %ld resumed from the journal\n", r.computed,
-                 r.resumed);
+    std::fprintf(stderr, "stridemap robustness: %ld samples computed, %ld resumed from the journal\n",
+                 mode.empty() ? r.computed : table.computed, mode.empty() ? r.resumed : table.resumed);
   json j;
-  j["measure"] = r.measure;
+  j["measure"] = measure;
   j["config"] = o.config_path;
-  j["complete"] = r.complete;
-  j["summary"] = r.summary;
-  j["records"] = r.records;
-  if (!out_dir.empty() && r.complete) {
+  j["complete"] = complete;
+  std::vector<std::string> written;
+  if (mode.empty()) {
+    j["summary"] = r.summary;
+    j["records"] = r.records;
+  } else {
+    j[mode] = table.summary;
+    j["columns"] = table.columns;
+    j["rows"] = table.rows;
+  }
+  if (!out_dir.empty() && complete) {
     ensure_directory(out_dir);
-    write_file_atomic(out_dir + "/" + measure + ".csv", measure_csv(r));
-    write_file_atomic(out_dir + "/" + measure + ".json", j.dump(2) + "\n");
+    const std::string base = out_dir + "/" + measure + (mode.empty() ? "" : "_" + mode);
+    write_file_atomic(base + ".csv", mode.empty() ? measure_csv(r) : table_csv(table));
+    written.push_back(base + ".csv");
+    if (mode == "compare") {
+      write_file_atomic(base + "_records.csv", compare_records_csv(table));
+      written.push_back(base + "_records.csv");
+    }
+    write_file_atomic(base + ".json", j.dump(2) + "\n");
+    written.push_back(base + ".json");
   }
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
-    print_text(r);
-    if (!out_dir.empty()) std::printf("written: %s/%s.csv, %s/%s.json\n", out_dir.c_str(), measure.c_str(), out_dir.c_str(), measure.c_str());
+    if (mode == "along") {
+      print_table(table, {"param", "status", "cycle", "cycle_spectral_radius"},
+                  ("along " + along_keys.key).c_str());
+    } else if (mode == "compare") {
+      print_table(table, {"config", "status", "reference", "spectral_radius", "stable"}, "side by side");
+    } else {
+      print_text(r);
+    }
+    if (!written.empty()) {
+      std::printf("written:");
+      for (const std::string& w : written) std::printf(" %s", w.c_str());
+      std::printf("\n");
+    }
   }
-  return r.complete ? 0 : 1;
+  if (plot && complete) plot_with_script("plot_robustness.py", out_dir);
+  return complete ? 0 : 1;
 }
 
 }  // namespace stridemap::cli

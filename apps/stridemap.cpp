@@ -117,6 +117,16 @@ int main(int argc, char** argv) {
   robust->add_option("--out", rb_out, "directory for MEASURE.csv, MEASURE.json and the resumable journals");
   robust->add_option("--threads", rb_threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
+  std::string rb_along;
+  std::vector<std::string> rb_compare;
+  bool rb_plot = false;
+  robust->add_option("--along", rb_along,
+                     "KEY=FROM:TO:COUNT: the measure at COUNT values of KEY, on the limit cycle continued along its "
+                     "branch (sets robustness.along.*); writes MEASURE_along.csv/json");
+  robust->add_option("--compare", rb_compare,
+                     "another config (repeatable): the same measure on it with this config's disturbance and "
+                     "robustness settings (its own robustness.start), side by side; writes MEASURE_compare.csv/json");
+  robust->add_flag("--plot", rb_plot, "also draw the figures of DIR (analysis/plot_robustness.py)");
 
   bool markdown = false;
   auto* keys = app.add_subcommand("keys", "list every config key with units, default, bounds and meaning");
@@ -129,7 +139,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sim) return run_simulate(sim_o, steps, out_dir);
-    if (*robust) return run_robustness(rb_o, rb_measure, rb_out, rb_threads);
+    if (*robust) return run_robustness(rb_o, rb_measure, rb_out, rb_threads, rb_along, rb_compare, rb_plot);
     if (*orbit) return run_orbit_diagram(od_o, od, od_out, od_plot);
     if (*smap) return run_stability_map(sm_o, sm_x, sm_y, sm_threads, sm_out, sm_plot, sm_boundaries);
     if (*design) return run_design(de_o, free_keys, targets, guess_sim);

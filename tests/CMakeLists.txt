@@ -23,7 +23,7 @@ add_test(NAME plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh $<TAR
 add_test(NAME install_and_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 
 # Robustness under disturbances (its own binary: it can be built and run alone).
-add_executable(stridemap_robustness_tests test_robustness.cpp)
+add_executable(stridemap_robustness_tests test_robustness.cpp test_robustness_along.cpp)
 target_link_libraries(stridemap_robustness_tests PRIVATE stridemap GTest::gtest_main)
 target_compile_definitions(stridemap_robustness_tests PRIVATE STRIDEMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(stridemap_robustness_tests DISCOVERY_TIMEOUT 60)

@@ -21,6 +21,22 @@ for m in survival push_limit mfpt; do
     >"$tmp/out" 2>&1 && ok || bad "$m, 2 ranks: $(head -c 400 "$tmp/out")"
   for f in $m.csv $m.json; do cmp -s "$tmp/one/$f" "$tmp/two/$f" && ok || bad "$f differs between 1 process and 2 ranks"; done
 done
+# along a continued branch and side by side: the same tables from 2 ranks
+for mode in along compare; do
+  case $mode in
+    along) extra=(--measure push_limit --set "robustness.phases=[0.4]" --along ground.slope=0.04:0.06:2) ;;
+    compare) extra=(--measure survival --set disturbance.terrain.height_sd=0.002 --set robustness.samples=5
+                    --compare "$data/simplest_walker.yaml") ;;
+  esac
+  "$bin" robustness "$data/compass_gait.yaml" --threads 1 --out "$tmp/one_$mode" "${extra[@]}" >/dev/null 2>&1 \
+    && ok || bad "$mode, one process"
+  "${mpi[@]}" "$bin" robustness "$data/compass_gait.yaml" --threads 1 --out "$tmp/two_$mode" "${extra[@]}" \
+    >"$tmp/out" 2>&1 && ok || bad "$mode, 2 ranks: $(head -c 400 "$tmp/out")"
+  m=${extra[1]}
+  for f in ${m}_$mode.csv ${m}_$mode.json; do
+    cmp -s "$tmp/one_$mode/$f" "$tmp/two_$mode/$f" && ok || bad "$f differs between 1 process and 2 ranks"
+  done
+done
 # each rank journals to its own file; a rerun resumes from them and computes nothing
 ls "$tmp/two"/survival.survival.journal.rank0of2 "$tmp/two"/survival.survival.journal.rank1of2 >/dev/null 2>&1 && ok \
   || bad "no per-rank journals"

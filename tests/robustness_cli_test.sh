@@ -114,5 +114,58 @@ expect_code 2 "simulate: lateral push on a planar model" "$bin" simulate "$data/
 expect_err "disturbance.push.direction" "simulate: lateral push names the key"
 [ ! -e "$tmp/no3" ] && ok || bad "simulate wrote output despite a bad disturbance"
 
+# any measure along a continued branch
+expect_code 2 "--along syntax" "$bin" robustness "$data/compass_gait.yaml" --measure survival --along ground.slope=0.03:0.05 \
+  --out "$tmp/no4"
+expect_err "--along" "--along syntax names the option"
+[ ! -e "$tmp/no4" ] && ok || bad "output written despite a bad --along"
+expect_code 2 "--along unknown key" "$bin" robustness "$data/compass_gait.yaml" --measure survival \
+  --along ground.slop=0.03:0.05:3 --out "$tmp/no5"
+expect_err "robustness.along.key" "--along unknown key names robustness.along.key"
+expect_err "ground.slope" "--along unknown key suggests the nearest"
+[ ! -e "$tmp/no5" ] && ok || bad "output written despite an unknown along key"
+expect_code 2 "--along out of range" "$bin" robustness "$data/compass_gait.yaml" --measure survival \
+  --along ground.slope=0.03:0.7:3 --out "$tmp/no6"
+expect_err "robustness.along.to" "--along out of range names robustness.along.to"
+[ ! -e "$tmp/no6" ] && ok || bad "output written despite an along value out of range"
+expect_code 2 "--along with --compare" "$bin" robustness "$data/compass_gait.yaml" --measure survival \
+  --along ground.slope=0.03:0.05:3 --compare "$data/compass_gait.yaml" --out "$tmp/no7"
+[ ! -e "$tmp/no7" ] && ok || bad "output written for --along with --compare"
+along=(--measure push_limit --set "robustness.directions=[forward]" --set "robustness.phases=[0.3,0.6]"
+       --set robustness.steps=8)
+"$bin" robustness "$data/compass_gait.yaml" "${along[@]}" --along ground.slope=0.04:0.06:3 --out "$tmp/along" \
+  >/dev/null 2>&1 && ok || bad "push_limit --along"
+"$bin" robustness "$data/compass_gait.yaml" "${along[@]}" --set robustness.along.key=ground.slope \
+  --set robustness.along.from=0.04 --set robustness.along.to=0.06 --set robustness.along.count=3 --out "$tmp/along_keys" \
+  >/dev/null 2>&1 && ok || bad "push_limit along by config keys"
+cmp -s "$tmp/along/push_limit_along.csv" "$tmp/along_keys/push_limit_along.csv" && ok \
+  || bad "--along and the robustness.along keys differ"
+/usr/bin/python3 - "$tmp/along/push_limit_along.csv" <<'PY' && ok || bad "push_limit_along.csv"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [float(r["param"]) for r in rows] == [0.04, 0.05, 0.06], rows
+assert all(r["status"] == "ok" and float(r["forward_min"]) > 0 for r in rows)
+assert float(rows[0]["cycle_spectral_radius"]) < 1
+PY
+
+# side by side on the same disturbances
+"$bin" robustness "$data/controlled_spline.yaml" --compare "$data/passive_3d.yaml" --measure survival --out "$tmp/cmp" \
+  --set disturbance.terrain.height_sd=0.002 --set robustness.samples=4 --set robustness.steps=8 >/dev/null 2>&1 && ok \
+  || bad "--compare"
+/usr/bin/python3 - "$tmp/cmp/survival_compare.csv" "$tmp/cmp/survival_compare_records.csv" <<'PY' && ok || bad "survival_compare.csv"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["config"].split("/")[-1] for r in rows] == ["controlled_spline.yaml", "passive_3d.yaml"], rows
+assert float(rows[0]["survival_fraction"]) == 1 and float(rows[1]["survival_fraction"]) == 0
+assert rows[0]["stable"] == "1" and rows[1]["stable"] == "0"   # passive 3D: its cycle is unstable
+recs = list(csv.DictReader(open(sys.argv[2])))
+assert len(recs) == 8 and {r["config"].split("/")[-1] for r in recs} == {"controlled_spline.yaml", "passive_3d.yaml"}
+PY
+/usr/bin/python3 "$src/analysis/plot_robustness.py" "$tmp/along" >/dev/null && ok || bad "plot along"
+/usr/bin/python3 "$src/analysis/plot_robustness.py" "$tmp/cmp" >/dev/null && ok || bad "plot compare"
+for f in along/push_limit_along.png along/push_limit_along.svg cmp/survival_compare.png; do
+  [ -s "$tmp/$f" ] && ok || bad "missing figure $f"
+done
+
 echo "$passes passed, $fails failed"
 [ "$fails" = 0 ]

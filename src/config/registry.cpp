@@ -168,9 +168,20 @@ const std::vector<ParamSpec>& parameter_table() {
             "mfpt: mesh half-width in standard deviations of the linearised stationary spread (outside: a fall)"),
         integer("robustness.mfpt.terrain_nodes", 11, 2, 1001,
             "mfpt: equal-probability bins (conditional means) that discretise the terrain in the Markov chain"),
+        // any measure along a branch of limit cycles (robustness/along.hpp; `--along KEY=FROM:TO:COUNT`)
+        str("robustness.along.key", "", {},
+            "continue the limit cycle in this numeric key and run the measure at robustness.along.count values "
+            "from robustness.along.from to robustness.along.to (empty: the measure at the config alone)"),
+        ParamSpec{"robustness.along.from", ParamType::kNumber, "units of the key", "the key's config value", -1e300,
+                  1e300, {}, "first value of robustness.along.key (within the key's bounds)"},
+        ParamSpec{"robustness.along.to", ParamType::kNumber, "units of the key", "none (required)", -1e300, 1e300, {},
+                  "last value of robustness.along.key (within the key's bounds)"},
+        integer("robustness.along.count", 5, 1, 10000,
+            "number of equally spaced values of robustness.along.key, both ends included"),
     };
     for (ParamSpec& p : t)
-      if (p.key == "initial.q" || p.key == "initial.qd" || p.key == "control.empirical_roll.coefficients")
+      if (p.key == "initial.q" || p.key == "initial.qd" || p.key == "control.empirical_roll.coefficients" ||
+          p.key == "robustness.along.from" || p.key == "robustness.along.to")
         p.has_default = false;
     return t;
   }();
