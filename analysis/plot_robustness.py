@@ -140,7 +140,7 @@ def along_figures(measure, names):
     if measure == "push_limit":
         return [n for n in names if n.endswith("_min")], "largest push survived [N s]"
     if measure in ("survival", "recovery"):
-        return ["survival_fraction", "recovered_fraction"], "fraction of the samples"
+        return ["mean_steps"], "mean steps walked"
     if measure == "gsn":
         return ["gsn_linear", "gsn_simulated"], "gait sensitivity norm"
     if measure == "basin":
@@ -176,7 +176,15 @@ def along(d, j, name):
             lo = [value(r, "ci_low" + at) for r in ok]
             up = [value(r, "ci_high" + at) for r in ok]
             ax.fill_between(xs, lo, up, color=line.get_color(), alpha=0.2)
-    if measure == "mfpt":
+    if measure in ("survival", "recovery"):  # and the fractions on a second axis
+        axf = ax.twinx()
+        for f, style in (("survival_fraction", "s--"), ("recovered_fraction", "^:")):
+            axf.plot([r["param"] for r in ok], [value(r, f) for r in ok], style, color="tab:green", label=f)
+        axf.set_ylim(-0.05, 1.05)
+        axf.set_ylabel("fraction of the samples", color="tab:green")
+        axf.legend(fontsize=8, loc="lower right")
+    finite = [value(r, f) for r in ok for f in figs if value(r, f) > 0]
+    if measure == "mfpt" or (finite and max(finite) > 100 * min(finite)):
         ax.set_yscale("log")
     failed = [r for r in rows if r["status"] != "ok"]
     if failed:
@@ -203,7 +211,12 @@ def along(d, j, name):
 
 def compare(d, j, name):
     s, rows, measure = j["compare"], j["rows"], j["measure"]
-    labels = [f"{os.path.basename(r['config'])}\n({r.get('reference', r['status'])})" for r in rows]
+    def label(r):
+        ref = r.get("reference", r["status"])
+        if r.get("spectral_radius") is not None:
+            ref += f", {'stable' if r['stable'] else 'unstable'} rho {r['spectral_radius']:.2f}"
+        return f"{os.path.basename(r['config'])}\n({ref})"
+    labels = [label(r) for r in rows]
     if measure == "push_limit":
         fig, ax = plt.subplots(figsize=(6.5, 4))
         styles = ["-", "--", ":", "-."]
