@@ -472,4 +472,27 @@ TEST(Measures, MeanFirstPassageTimeMarkovChainAgreesWithMonteCarlo) {
   EXPECT_LE(markov, e["ci"][1].get<double>());
 }
 
+// The interpolation only changes the chain built from the sweeps: a cubic run reuses the journaled
+// sweeps of a linear one and changes the chain's figure alone.
+TEST(Measures, MfptInterpolationReusesTheSweeps) {
+  Config c = data("compass_gait.yaml");
+  c.set_value("disturbance.terrain.height_sd", 0.004);
+  c.set_value("robustness.mfpt.mesh", 15.0);
+  c.set_value("robustness.mfpt.terrain_nodes", 5.0);
+  c.set_value("robustness.mfpt.samples", 20.0);
+  const std::string dir = temp_dir("mfpt_interp");
+  SweepOptions o = threads(2);
+  o.journal = dir + "/mfpt";
+  const MeasureResult linear = run_measure("mfpt", c, o);
+  c.set_value("robustness.mfpt.interpolation", std::string("cubic"));
+  const MeasureResult cubic = run_measure("mfpt", c, o);
+  EXPECT_EQ(cubic.computed, 0);
+  EXPECT_EQ(cubic.resumed, linear.computed);
+  const json &a = linear.summary["results"][0], &b = cubic.summary["results"][0];
+  EXPECT_EQ(a["monte_carlo"], b["monte_carlo"]);
+  EXPECT_EQ(a["markov_fall_transitions"], b["markov_fall_transitions"]);
+  EXPECT_NE(a["markov"], b["markov"]);
+  EXPECT_GT(b["markov"].get<double>(), 1.0);
+}
+
 }  // namespace

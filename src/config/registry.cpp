@@ -168,6 +168,9 @@ const std::vector<ParamSpec>& parameter_table() {
             "mfpt: mesh half-width in standard deviations of the linearised stationary spread (outside: a fall)"),
         integer("robustness.mfpt.terrain_nodes", 11, 2, 1001,
             "mfpt: equal-probability bins (conditional means) that discretise the terrain in the Markov chain"),
+        str("robustness.mfpt.interpolation", "linear", {"linear", "cubic"},
+            "mfpt: how the Markov chain spreads a step's end state over the mesh: (bi)linear weights (a "
+            "probability, but adds spread), or cubic convolution (Keys, exact for quadratics; weights may be negative)"),
         // any measure along a branch of limit cycles (robustness/along.hpp; `--along KEY=FROM:TO:COUNT`)
         str("robustness.along.key", "", {},
             "continue the limit cycle in this numeric key and run the measure at robustness.along.count values "

@@ -27,6 +27,19 @@
 // axis at Q = 11; few terrain nodes cut the tails: Q = 21 gives about 2 steps less than Q = 11. The
 // reduction itself drops the state's deviation off the mesh plane before each step (first order in
 // the non-mesh multipliers, 0 for the structural ones).
+// Interpolation (robustness.mfpt.interpolation): the end state of a step is spread over the mesh by
+// (bi)linear weights (a probability: the chain stays stochastic, but each step adds a spread of order
+// h^2, the slow mesh convergence above), or by Keys' cubic convolution (a = -1/2, exact for
+// quadratics, linear next to the mesh edge): the chain's m then interpolates the smooth expected
+// steps to O(h^3) but rows may hold negative weights (the linear system is solved all the same).
+// Measured, compass gait, height sd 2.5 mm, Monte Carlo 42.09 [41.27, 42.92] (8000 walks): linear
+// 32.8, 37.6, 39.4 steps for 31, 51, 71 nodes per axis (Q = 11); cubic 43.6, 41.0, 41.2, 41.5 for
+// 31, 41, 51, 71: the mesh error is gone from about 41 nodes. What is left is not the mesh's: Q = 21
+// at 51 nodes gives 39.6 (cubic) and 36.1 (linear), 1.6 steps below Q = 11, so the converged chain
+// lies a few steps (~5%) under the Monte Carlo interval, presumably from the reduction (the compass
+// gait's third multiplier, 0.13, is dropped each step). On the simplest walker at 27 nodes the
+// cubic chain gives 30.3 against Monte Carlo 24.5 [22.8, 26.3] (linear 24.8: its mesh error
+// cancels the other errors there). Linear stays the default.
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
@@ -121,6 +134,11 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   const double confidence = config.number("robustness.mfpt.confidence");
   const int Q = static_cast<int>(config.integer("robustness.mfpt.terrain_nodes"));
   const double sigmas = config.number("robustness.mfpt.mesh_sigmas");
+  const bool cubic = config.string("robustness.mfpt.interpolation") == "cubic";
+  // the sweeps do not depend on the interpolation (only the chain built from them does): a journal of
+  // the other interpolation's run is reused
+  Config sweeps_config = config;
+  sweeps_config.erase("robustness.mfpt.interpolation");
 
   // one-step map at the cycle, in the starting side's coordinates
   auto map = make_return_map(config);
@@ -248,7 +266,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
             return rec;
           };
         },
-        stage_options(base, "mfpt", std::string("markov_states_") + tag, config, extra));
+        stage_options(base, "mfpt", std::string("markov_states_") + tag, sweeps_config, extra));
     // stage 2: from each built state (and from the cycle itself, the start), one step per terrain
     // node: does it fall?
     SweepResult steps;
@@ -272,7 +290,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
               return json{{"fall", rec.contains("fall") ? rec["fall"] : json()}};
             };
           },
-          stage_options(base, "mfpt", std::string("markov_steps_") + tag, config, extra));
+          stage_options(base, "mfpt", std::string("markov_steps_") + tag, sweeps_config, extra));
     }
     const bool markov_complete = built.complete && steps.complete;
     // Monte Carlo
@@ -289,7 +307,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
                         {"fell", o.outcome != Outcome::kWalking}};
           };
         },
-        stage_options(base, "mfpt", std::string("mc_") + tag, config, {{"roughness", sd}, {"max_steps", steps_cap}}));
+        stage_options(base, "mfpt", std::string("mc_") + tag, sweeps_config, {{"roughness", sd}, {"max_steps", steps_cap}}));
     r.complete = r.complete && markov_complete && mc.complete;
     r.computed += built.computed + steps.computed + mc.computed;
     r.resumed += built.resumed + steps.resumed + mc.resumed;
@@ -313,16 +331,27 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
           x = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<long>(v.size()));
         }
         const Eigen::VectorXd sv = geo.R * (x - xs);
-        long idx[2] = {0, 0};
-        double frac[2] = {0.0, 0.0};
+        // per mesh dimension: the nodes and weights that interpolate at the state's coordinate
+        std::vector<std::pair<long, double>> wts[2];
         bool outside = false;
         for (int k = 0; k < geo.d; ++k) {
           const double u = (sv[k] + geo.half[k]) / (2.0 * geo.half[k]) * (geo.n - 1);
           if (u < 0.0 || u > geo.n - 1) outside = true;
           const double uc = std::clamp(u, 0.0, double(geo.n - 1) - 1e-12);
-          idx[k] = static_cast<long>(std::floor(uc));
-          frac[k] = uc - double(idx[k]);
+          const long i0 = static_cast<long>(std::floor(uc));
+          const double t = uc - double(i0);
+          if (cubic && i0 >= 1 && i0 + 2 <= geo.n - 1) {
+            // Keys (1981) cubic convolution, a = -1/2 (Catmull-Rom): exact for quadratics
+            const double t2 = t * t, t3 = t2 * t;
+            wts[k] = {{i0 - 1, -0.5 * t3 + t2 - 0.5 * t},
+                      {i0, 1.5 * t3 - 2.5 * t2 + 1.0},
+                      {i0 + 1, -1.5 * t3 + 2.0 * t2 + 0.5 * t},
+                      {i0 + 2, 0.5 * t3 - 0.5 * t2}};
+          } else {
+            wts[k] = {{i0, 1.0 - t}, {i0 + 1, t}};
+          }
         }
+        if (geo.d == 1) wts[1] = {{0, 1.0}};
         if (outside) ++outside_count;
         for (long q = 0; q < Q; ++q) {
           const double p = 1.0 / Q;
@@ -343,14 +372,8 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
           } else {
             walk_on[st] += p;
           }
-          if (geo.d == 1) {
-            add(idx[0], 1 - frac[0]);
-            add(idx[0] + 1, frac[0]);
-          } else {
-            for (int a2 = 0; a2 < 2; ++a2)
-              for (int b2 = 0; b2 < 2; ++b2)
-                add((idx[1] + b2) * geo.n + idx[0] + a2, (a2 ? frac[0] : 1 - frac[0]) * (b2 ? frac[1] : 1 - frac[1]));
-          }
+          for (const auto& [i0, w0] : wts[0])
+            for (const auto& [i1, w1] : wts[1]) add(i1 * geo.n + i0, w0 * w1);
         }
       }
       Eigen::SparseMatrix<double> T(states, states), I(states, states);
