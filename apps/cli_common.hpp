@@ -48,7 +48,8 @@ struct ShootingChoice {
   int slices = 1;                 // multiple shooting: time slices per mode
 };
 int run_analyze(const CommonOptions& o, const std::string& markdown_path, const ShootingChoice& shooting);
-int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads);
+int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads,
+                   const std::string& along = "", const std::vector<std::string>& compare = {}, bool plot = false);
 int run_continue(const CommonOptions& o, const std::string& key, double from, double to, long max_points,
                  const std::string& out_dir, double step, bool switch_pd);
 int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, const std::string& out_dir,
