@@ -65,6 +65,25 @@ grep -q "resumed from the journal" "$tmp/resume_err" && ! grep -q " 0 resumed" "
 cmp -s "$tmp/full/survival.csv" "$tmp/killed/survival.csv" && ok || bad "CSV after kill and resume differs"
 cmp -s "$tmp/full/survival.json" "$tmp/killed/survival.json" && ok || bad "JSON after kill and resume differs"
 
+# the same along a continued branch: killed while its third parameter value is being swept
+run=("$bin" robustness "$data/compass_gait.yaml" --measure survival --along ground.slope=0.03:0.07:5 --threads 2
+     --set disturbance.terrain.height_sd=0.002 --set robustness.samples=100 --set robustness.steps=30)
+"${run[@]}" --out "$tmp/along_full" >/dev/null 2>&1 && ok || bad "uninterrupted run along a branch"
+"${run[@]}" --out "$tmp/along_killed" >/dev/null 2>&1 &
+pid=$!
+journal="$tmp/along_killed/survival.along2.survival.journal"
+for _ in $(seq 1 500); do
+  [ -f "$journal" ] && [ "$(wc -l < "$journal")" -ge 20 ] && break
+  sleep 0.01
+done
+kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+[ ! -e "$tmp/along_killed/survival_along.csv" ] && ok || bad "the killed along run wrote its final files (finished too early)"
+"${run[@]}" --out "$tmp/along_killed" >/dev/null 2>&1 && ok || bad "resumed along run"
+cmp -s "$tmp/along_full/survival_along.csv" "$tmp/along_killed/survival_along.csv" && ok \
+  || bad "along CSV after kill and resume differs"
+cmp -s "$tmp/along_full/survival_along.json" "$tmp/along_killed/survival_along.json" && ok \
+  || bad "along JSON after kill and resume differs"
+
 # figures from the outputs (analysis/plot_robustness.py)
 src="$(cd "$data/.." && pwd)"
 "$bin" robustness "$data/compass_gait.yaml" --measure push_map --out "$tmp/fig" \
