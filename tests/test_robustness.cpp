@@ -472,6 +472,39 @@ TEST(Measures, MeanFirstPassageTimeMarkovChainAgreesWithMonteCarlo) {
   EXPECT_LE(markov, e["ci"][1].get<double>());
 }
 
+// The threshold stage brackets the fall: from the cycle, a step landing just inside the survived
+// heights walks, one just outside falls (the bisection's resolution is 1e-3 sd). Rough enough
+// ground that the cycle's own step falls within the search (8 sd): about -0.30 m and +0.08 m.
+TEST(Measures, MfptFallThresholdsBracketTheFall) {
+  Config c = data("compass_gait.yaml");
+  const double sd = 0.05;
+  c.set_value("disturbance.terrain.height_sd", sd);
+  c.set_value("robustness.mfpt.mesh", 7.0);
+  c.set_value("robustness.mfpt.terrain_nodes", 5.0);
+  c.set_value("robustness.mfpt.samples", 10.0);
+  c.set_value("robustness.mfpt.max_steps", 100.0);
+  c.set_value("robustness.mfpt.fall_probability", std::string("thresholds"));
+  const MeasureResult r = run_measure("mfpt", c, threads(2));
+  const json& e = r.summary["results"][0];
+  const std::vector<double> iv = e["start_survived_heights"].get<std::vector<double>>();
+  ASSERT_EQ(iv.size(), 2u) << e.dump();
+  const GaitReference ref = find_gait_reference(c, true);
+  auto walker = make_walker(c);
+  auto walks = [&](double h) {
+    StepDisturbance d;
+    d.ground_height = h;
+    return walker->step(ref.x, ref.side, &d).outcome == Outcome::kWalking;
+  };
+  const double eps = 1e-3 * sd;  // the thresholds are midpoints of brackets 1e-3 sd wide
+  EXPECT_TRUE(walks(0.0));
+  for (double h : iv) EXPECT_LT(std::abs(h), 8.0 * sd);  // both thresholds found inside the search
+  EXPECT_TRUE(walks(iv[0] + eps));
+  EXPECT_FALSE(walks(iv[0] - eps));
+  EXPECT_TRUE(walks(iv[1] - eps));
+  EXPECT_FALSE(walks(iv[1] + eps));
+  EXPECT_LT(e["start_walk_probability"].get<double>(), 1.0);
+}
+
 // The interpolation only changes the chain built from the sweeps: a cubic run reuses the journaled
 // sweeps of a linear one and changes the chain's figure alone.
 TEST(Measures, MfptInterpolationReusesTheSweeps) {

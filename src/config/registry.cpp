@@ -167,10 +167,19 @@ const std::vector<ParamSpec>& parameter_table() {
         num("robustness.mfpt.mesh_sigmas", "-", 8.0, 0.5, 100,
             "mfpt: mesh half-width in standard deviations of the linearised stationary spread (outside: a fall)"),
         integer("robustness.mfpt.terrain_nodes", 11, 2, 1001,
-            "mfpt: equal-probability bins (conditional means) that discretise the terrain in the Markov chain"),
+            "mfpt: equal-probability bins (represented as robustness.mfpt.node_placement says) that discretise "
+            "the terrain in the Markov chain"),
         str("robustness.mfpt.interpolation", "linear", {"linear", "cubic"},
             "mfpt: how the Markov chain spreads a step's end state over the mesh: (bi)linear weights (a "
             "probability, but adds spread), or cubic convolution (Keys, exact for quadratics; weights may be negative)"),
+        str("robustness.mfpt.node_placement", "variance_matched", {"variance_matched", "conditional_mean"},
+            "mfpt: heights of the Markov chain's terrain nodes: the equal-probability bins' conditional means scaled "
+            "so their variance is the terrain's, or the conditional means themselves (they lose the within-bin "
+            "variance, 3.6% at 11 nodes: the chain falls too rarely)"),
+        str("robustness.mfpt.fall_probability", "nodes", {"nodes", "thresholds"},
+            "mfpt: a Markov state's fall probability: the fraction of its terrain nodes that fall, or the exact "
+            "terrain probability outside the step's fall thresholds in the landing height (an extra sweep, "
+            "bisection to 1e-3 sd; measured to change the first-passage time by 0.1-1.4%)"),
         // any measure along a branch of limit cycles (robustness/along.hpp; `--along KEY=FROM:TO:COUNT`)
         str("robustness.along.key", "", {},
             "continue the limit cycle in this numeric key and run the measure at robustness.along.count values "

@@ -20,30 +20,62 @@
 //   counts as a fall, plus an absorbing fall state. The walk starts on the cycle, x*.
 // The expected steps before absorption m solve (I - T) m = T 1. The mesh spans +- mesh_sigmas
 // standard deviations of the linearised stationary spread (x_{k+1} - x* = A (x_k - x*) + b h_k).
-// Terrain nodes: conditional means of Q equal-probability bins.
-// Pitfalls (measured on the simplest walker, height sd 3e-4, Monte Carlo 24.5 [22.8, 26.3] steps):
-// both discretisations bias the answer and partly cancel. A coarse mesh spreads probability
-// (interpolation adds variance): 22.1, 23.0, 24.8, 26.3, 27.4 steps for 21, 25, 27, 31, 41 nodes per
-// axis at Q = 11; few terrain nodes cut the tails: Q = 21 gives about 2 steps less than Q = 11. The
-// reduction itself drops the state's deviation off the mesh plane before each step (first order in
+// Terrain nodes (robustness.mfpt.node_placement): Q equal-probability bins, each represented by a
+// height: its conditional mean (conditional_mean), or those means scaled so that their variance is
+// sd^2 (variance_matched, the default). The conditional means lose the within-bin variance (3.6% of
+// sd^2 at Q = 11, 1.6% at 21, 0.7% at 41), so the chain is driven by too little noise and falls too
+// rarely; that was most of the chain's dependence on Q.
+// Fall probability (robustness.mfpt.fall_probability): nodes (the default) counts a state's falling
+// nodes, 1/Q each; thresholds (stage 3, an extra sweep) locates where each step's outcome changes in
+// the landing height (bisection between adjacent nodes of different outcome to 1e-3 sd, outward from
+// surviving outer nodes by doubling up to 8 sd) and takes the exact terrain probability of each bin
+// outside the survived set, the survived set being any union of intervals (a bin's surviving part
+// walks to its node's destination, or the nearest surviving node's if its own node falls). Measured:
+// it changes the chain by 0.01-0.03 steps (0.1%) on both walkers below, 1.4% on the compass gait at
+// height sd 1 cm (4.32 against 4.26 steps, Monte Carlo 4.95 [4.83, 5.07]): the falls come from
+// states that fall at every height (the simplest walker at 27 nodes, Q = 11: 2585 of 8020 states; compass
+// gait at 51 nodes: 8142 of 28612), not from the tails of the height of one step. From the cycle
+// itself neither walker falls within 8 sd. Survived sets that are not one interval: simplest walker
+// 519 of 8020 states, 516 of them falling at h = 0 exactly and nowhere in +- 5e-4 sd (a fall of
+// probability 0 at exactly flat ground, which `nodes` counts as 1/Q); compass gait 97 of 28612
+// (51 nodes), 166 of 55452 (71), an inner node failing with invalid_impact over 0.1-0.3 sd.
+// The remaining discretisation: a coarse mesh spreads probability (interpolation adds variance);
+// the reduction drops the state's deviation off the mesh plane before each step (first order in
 // the non-mesh multipliers, 0 for the structural ones).
 // Interpolation (robustness.mfpt.interpolation): the end state of a step is spread over the mesh by
 // (bi)linear weights (a probability: the chain stays stochastic, but each step adds a spread of order
-// h^2, the slow mesh convergence above), or by Keys' cubic convolution (a = -1/2, exact for
-// quadratics, linear next to the mesh edge): the chain's m then interpolates the smooth expected
-// steps to O(h^3) but rows may hold negative weights (the linear system is solved all the same).
-// Measured, compass gait, height sd 2.5 mm, Monte Carlo 42.09 [41.27, 42.92] (8000 walks): linear
-// 32.8, 37.6, 39.4 steps for 31, 51, 71 nodes per axis (Q = 11); cubic 43.6, 41.0, 41.2, 41.5 for
-// 31, 41, 51, 71: the mesh error is gone from about 41 nodes. What is left is not the mesh's: Q = 21
-// at 51 nodes gives 39.6 (cubic) and 36.1 (linear), 1.6 steps below Q = 11, so the converged chain
-// lies a few steps (~5%) under the Monte Carlo interval, presumably from the reduction (the compass
-// gait's third multiplier, 0.13, is dropped each step). On the simplest walker at 27 nodes the
-// cubic chain gives 30.3 against Monte Carlo 24.5 [22.8, 26.3] (linear 24.8: its mesh error
-// cancels the other errors there). Linear stays the default.
+// h^2, slow mesh convergence), or by Keys' cubic convolution (a = -1/2, exact for quadratics, linear
+// next to the mesh edge): the chain's m then interpolates the smooth expected steps to O(h^3) but
+// rows may hold negative weights (the linear system is solved all the same).
+// Measured, simplest walker, height sd 3e-4, mesh_dims 2, Monte Carlo 26.93 [26.59, 27.27] (16000
+// walks; the 400 of the test give 24.54 [22.75, 26.32]), chain at 27 nodes per axis (both tables:
+// fall_probability = thresholds; nodes gives 0.01-0.04 steps less, e.g. 28.88 and 23.91 at Q = 11):
+//   Q                         11     21     31     41
+//   variance_matched, cubic   28.90  26.93  26.71  26.48   (41 nodes, Q = 11: 28.56)
+//   variance_matched, linear  23.93  22.57  22.39  22.25
+//   conditional_mean, cubic   30.33  27.53
+//   conditional_mean, linear  24.76  22.97
+// The cubic chain is inside the interval at Q = 21 and 31 but still falls with Q (to about 26.3),
+// and 41 mesh nodes lower it by another 0.3 (Q = 11): converged, about 26.0, 2-3% under the interval.
+// The linear chain's mesh error (4-5 steps lower) is what the test's agreement rests on.
+// Compass gait, height sd 2.5 mm, Monte Carlo 42.09 [41.27, 42.92] (8000 walks), mesh nodes per axis:
+//   Q = 11                    31     41     51     71     (Q = 21 at 51 nodes)
+//   variance_matched, cubic   40.67         38.60  38.89  38.64
+//   variance_matched, linear  31.27         35.47  37.10  35.27
+//   conditional_mean, cubic   43.6   41.0   41.2   41.5   39.6
+//   conditional_mean, linear  32.8          37.6   39.4   36.1
+// With variance-matched nodes the chain no longer moves with Q there (38.60 at Q = 11, 38.64 at 21;
+// the conditional means: 41.2, 39.6), so their agreement was a cancellation: their Q error (+2.6
+// steps at Q = 11) offset an error of the other sign. Converged in mesh and Q the chain lies about
+// 8% under the Monte Carlo interval on the compass gait and 2-3% on the simplest walker: it falls
+// too often, presumably from the reduction (the compass gait's third multiplier, 0.13, is dropped
+// each step), which neither the nodes nor the thresholds touch.
+// Linear stays the default interpolation.
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 
 #include "measure_common.hpp"
 #include "stridemap/returnmap/return_map.hpp"
@@ -74,23 +106,98 @@ double normal_quantile(double p) {
          (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
 }
 
-// Terrain nodes: Q bins of equal probability 1/Q, each represented by its conditional mean (which
-// keeps the mean and puts the outer nodes further out than bin midpoints: falls come from the
-// tails). Gauss quadrature would be exact for smooth integrands, but a fall is an indicator of h.
-std::vector<double> terrain_nodes(double sd, bool uniform, int Q) {
-  std::vector<double> h(static_cast<size_t>(Q));
+// Terrain nodes of the Markov chain: Q equal-probability bins, each with its probability, its edges
+// (standard units; normal: -inf and +inf outside) and the height h that represents it:
+//   conditional_mean: the bin's conditional mean (keeps the mean and puts the outer nodes further out
+//     than bin midpoints, but loses the within-bin variance: 3.6% of sd^2 at Q = 11, 1.6% at 21);
+//   variance_matched: the conditional means scaled so that their variance is sd^2.
+struct TerrainNodes {
+  std::vector<double> h, p, edges;
+};
+
+TerrainNodes terrain_nodes(double sd, bool uniform, int Q, const std::string& placement) {
+  TerrainNodes t;
+  t.h.resize(static_cast<size_t>(Q));
+  t.p.assign(static_cast<size_t>(Q), 1.0 / Q);
+  t.edges.resize(static_cast<size_t>(Q + 1));
   const double phi0 = 1.0 / std::sqrt(2.0 * M_PI);
   auto pdf = [&](double z) { return std::isfinite(z) ? phi0 * std::exp(-0.5 * z * z) : 0.0; };
+  auto quantile = [&](double c) {
+    if (uniform) return std::sqrt(3.0) * (2.0 * c - 1.0);
+    return c <= 0.0 ? -INFINITY : c >= 1.0 ? INFINITY : normal_quantile(c);
+  };
+  for (int q = 0; q <= Q; ++q) t.edges[q] = quantile(double(q) / Q);
   for (int q = 0; q < Q; ++q) {
     if (uniform) {
-      h[q] = std::sqrt(3.0) * sd * (2.0 * (q + 0.5) / Q - 1.0);  // bins of a uniform: midpoints are the means
+      t.h[q] = std::sqrt(3.0) * sd * (2.0 * (q + 0.5) / Q - 1.0);  // bins of a uniform: midpoints are the means
       continue;
     }
-    const double za = q == 0 ? -INFINITY : normal_quantile(double(q) / Q);
-    const double zb = q == Q - 1 ? INFINITY : normal_quantile(double(q + 1) / Q);
-    h[q] = sd * (pdf(za) - pdf(zb)) * Q;  // E[z | za < z < zb] = (pdf(za) - pdf(zb)) / (1 / Q)
+    t.h[q] = sd * (pdf(t.edges[q]) - pdf(t.edges[q + 1])) * Q;  // E[z | bin] = (pdf(za) - pdf(zb)) / (1 / Q)
   }
-  return h;
+  if (placement == "variance_matched") {
+    double m2 = 0.0;
+    for (double v : t.h) m2 += v * v / Q;
+    for (double& v : t.h) v *= sd / std::sqrt(m2);
+  }
+  return t;
+}
+
+// Probability below z (standard units) of the terrain height distribution: normal or uniform.
+double height_cdf(double z, bool uniform) {
+  if (uniform) return std::clamp((z + std::sqrt(3.0)) / (2.0 * std::sqrt(3.0)), 0.0, 1.0);
+  return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
+
+// Fall thresholds of one step in the landing height z (standard units). `survives(z)` simulates
+// the step; `nz`, `node_survives`: the terrain nodes and their (already simulated) outcomes. Between
+// two adjacent nodes with different outcomes the change is located by bisection to `resolution`;
+// beyond an outer surviving node the search goes outward (doubling) up to `limit` (normal: 8 sd,
+// uniform: the support's edge), past which the step counts as surviving. Returns the survived set as
+// intervals [a0, b0, a1, b1, ...] (an endpoint at +-limit: survives to the end of the support). One
+// change between adjacent nodes is assumed; the set need not be one interval.
+std::vector<double> survived_intervals(const std::function<bool(double)>& survives, const std::vector<double>& nz,
+                                       const std::vector<char>& node_survives, double limit, double resolution) {
+  std::vector<std::pair<double, bool>> pts;  // (z, survives), increasing z
+  const size_t Q = nz.size();
+  auto outward = [&](double z0, double dir) {  // from a surviving outer node: first fall, or the limit
+    std::vector<std::pair<double, bool>> out;
+    double z = z0;
+    while (true) {
+      const double zn = dir * std::min(limit, std::max(2.0 * std::abs(z), std::abs(z) + 0.5));
+      const bool ok = survives(zn);
+      out.emplace_back(zn, ok);
+      if (!ok || std::abs(zn) >= limit) break;
+      z = zn;
+    }
+    return out;
+  };
+  if (node_survives[0]) {
+    auto lo = outward(nz[0], -1.0);
+    for (auto it = lo.rbegin(); it != lo.rend(); ++it) pts.push_back(*it);
+  }
+  for (size_t q = 0; q < Q; ++q) pts.emplace_back(nz[q], node_survives[q] != 0);
+  if (node_survives[Q - 1]) {
+    auto hi = outward(nz[Q - 1], 1.0);
+    pts.insert(pts.end(), hi.begin(), hi.end());
+  }
+  std::vector<double> iv;
+  bool open = false;
+  if (pts.front().second) {  // survives down to the limit
+    iv.push_back(-limit);
+    open = true;
+  }
+  for (size_t k = 0; k + 1 < pts.size(); ++k) {
+    if (pts[k].second == pts[k + 1].second) continue;
+    double a = pts[k].first, b = pts[k + 1].first;  // outcome of a: pts[k].second
+    while (b - a > resolution) {
+      const double m = 0.5 * (a + b);
+      (survives(m) == pts[k].second ? a : b) = m;
+    }
+    iv.push_back(0.5 * (a + b));
+    open = !open;
+  }
+  if (open) iv.push_back(limit);
+  return iv;
 }
 
 // Wilson-Hilferty quantile of a chi-square with k degrees of freedom.
@@ -99,6 +206,9 @@ double chi2_quantile(double p, double k) {
   const double t = 1.0 - a + z * std::sqrt(a);
   return k * t * t * t;
 }
+
+constexpr double kThresholdSigmas = 8.0;       // outward search for a fall threshold (standard deviations)
+constexpr double kThresholdResolution = 1e-3;  // bisection stops at this width (standard deviations)
 
 struct MeshGeometry {
   int d = 1, n = 61;
@@ -135,10 +245,13 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   const int Q = static_cast<int>(config.integer("robustness.mfpt.terrain_nodes"));
   const double sigmas = config.number("robustness.mfpt.mesh_sigmas");
   const bool cubic = config.string("robustness.mfpt.interpolation") == "cubic";
+  const bool thresholds = config.string("robustness.mfpt.fall_probability") == "thresholds";
+  const std::string placement = config.string("robustness.mfpt.node_placement");
   // the sweeps do not depend on the interpolation (only the chain built from them does): a journal of
   // the other interpolation's run is reused
   Config sweeps_config = config;
   sweeps_config.erase("robustness.mfpt.interpolation");
+  sweeps_config.erase("robustness.mfpt.fall_probability");
 
   // one-step map at the cycle, in the starting side's coordinates
   auto map = make_return_map(config);
@@ -226,7 +339,8 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
     }
     geo.half.assign(static_cast<size_t>(geo.d), 0.0);
     for (int k = 0; k < geo.d; ++k) geo.half[k] = sigmas * std::sqrt(std::max(Sg(k, k), 1e-300));
-    const std::vector<double> hq = terrain_nodes(sd, c.spec.terrain_uniform, Q);
+    const TerrainNodes tn = terrain_nodes(sd, c.spec.terrain_uniform, Q, placement);
+    const std::vector<double>& hq = tn.h;
     const long nodes = geo.nodes();
     DisturbanceSpec spec = c.spec;
     spec.terrain_height_sd = sd;
@@ -292,7 +406,49 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
           },
           stage_options(base, "mfpt", std::string("markov_steps_") + tag, sweeps_config, extra));
     }
-    const bool markov_complete = built.complete && steps.complete;
+    // stage 3 (fall_probability = thresholds): from each state, where in the landing height the
+    // step's outcome changes (survived_intervals), searched from the stage-2 outcomes
+    const bool uniform = c.spec.terrain_uniform;
+    const double z_limit = uniform ? std::sqrt(3.0) : kThresholdSigmas;
+    SweepResult cuts;
+    if (thresholds && steps.complete) {
+      std::vector<double> nz(hq.size());
+      for (size_t q = 0; q < hq.size(); ++q) nz[q] = hq[q] / sd;
+      std::vector<Eigen::VectorXd> from(static_cast<size_t>(states + 1));
+      std::vector<std::vector<char>> node_ok(static_cast<size_t>(states + 1), std::vector<char>(size_t(Q), 0));
+      for (long i = 0; i <= states; ++i) {
+        if (i < states && !built.records[i].contains("x")) continue;
+        from[i] = xs;
+        if (i < states) {
+          const std::vector<double> v = built.records[i]["x"].get<std::vector<double>>();
+          from[i] = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<long>(v.size()));
+        }
+        for (int q = 0; q < Q; ++q) node_ok[i][q] = steps.records[i * Q + q]["fall"].is_null();
+      }
+      json cut_extra = extra;
+      cut_extra["limit"] = z_limit;
+      cut_extra["resolution"] = kThresholdResolution;
+      cuts = run_sweep(
+          states + 1,
+          [step_task, from, node_ok, nz, sd, z_limit]() -> SampleTask {
+            auto step = step_task();
+            return [step, from, node_ok, nz, sd, z_limit](long i) {
+              const Eigen::VectorXd& x = from[static_cast<size_t>(i)];
+              if (x.size() == 0) return json{{"survived", json::array()}};
+              long probes = 0;
+              auto survives = [&](double z) {
+                json rec;
+                ++probes;
+                return step(x, z * sd, rec);
+              };
+              const std::vector<double> iv =
+                  survived_intervals(survives, nz, node_ok[static_cast<size_t>(i)], z_limit, kThresholdResolution);
+              return json{{"survived", iv}, {"probes", probes}};
+            };
+          },
+          stage_options(base, "mfpt", std::string("markov_thresholds_") + tag, sweeps_config, cut_extra));
+    }
+    const bool markov_complete = built.complete && steps.complete && (!thresholds || cuts.complete);
     // Monte Carlo
     const long steps_cap = max_steps;
     const Context cc = c;
@@ -309,8 +465,8 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
         },
         stage_options(base, "mfpt", std::string("mc_") + tag, sweeps_config, {{"roughness", sd}, {"max_steps", steps_cap}}));
     r.complete = r.complete && markov_complete && mc.complete;
-    r.computed += built.computed + steps.computed + mc.computed;
-    r.resumed += built.resumed + steps.resumed + mc.resumed;
+    r.computed += built.computed + steps.computed + cuts.computed + mc.computed;
+    r.resumed += built.resumed + steps.resumed + cuts.resumed + mc.resumed;
     json entry = {{"roughness", sd}};
     if (markov_complete) {
       // State (node, qp) stands for x(node, qp); a step from it with terrain node q walks (stage 2)
@@ -320,7 +476,10 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       // dropped before its step, which the map's structural zero multipliers forget to first order.
       std::vector<Eigen::Triplet<double>> trip;
       Eigen::VectorXd walk_on = Eigen::VectorXd::Zero(states);  // T 1: probability of walking on
-      long falls = 0, outside_count = 0;
+      long falls = 0, outside_count = 0, not_interval_nodes = 0, not_interval = 0;
+      const std::vector<double>& edges = tn.edges;
+      std::vector<double> nz(hq.size());
+      for (size_t q = 0; q < hq.size(); ++q) nz[q] = hq[q] / sd;
       double start_walk = 0.0;
       std::vector<std::pair<long, double>> start_to;
       for (long st = 0; st <= states; ++st) {
@@ -353,18 +512,55 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
         }
         if (geo.d == 1) wts[1] = {{0, 1.0}};
         if (outside) ++outside_count;
-        for (long q = 0; q < Q; ++q) {
-          const double p = 1.0 / Q;
-          if (!steps.records[st * Q + q]["fall"].is_null() || outside) {
-            ++falls;
-            continue;
+        // per terrain bin: the probability of walking on and the node whose destination it takes
+        std::vector<double> walk_p(static_cast<size_t>(Q), 0.0);
+        std::vector<long> dest(static_cast<size_t>(Q), -1);
+        std::vector<char> node_ok(static_cast<size_t>(Q), 0);
+        for (long q = 0; q < Q; ++q) node_ok[q] = steps.records[st * Q + q]["fall"].is_null();
+        if (thresholds) {
+          const std::vector<double> iv = cuts.records[st]["survived"].get<std::vector<double>>();
+          long runs = 0;
+          for (long q = 0; q < Q; ++q) runs += node_ok[q] && (q == 0 || !node_ok[q - 1]);
+          not_interval_nodes += runs > 1;
+          not_interval += iv.size() > 2;
+          for (long q = 0; q < Q; ++q) {
+            double mass = 0.0, best = 0.0, centre = nz[q];
+            for (size_t k = 0; k + 1 < iv.size(); k += 2) {
+              // an endpoint at the search limit: survives to the end of the support
+              const double a = std::max(iv[k] <= -z_limit ? -INFINITY : iv[k], edges[q]);
+              const double b = std::min(iv[k + 1] >= z_limit ? INFINITY : iv[k + 1], edges[q + 1]);
+              if (b <= a) continue;
+              const double piece = height_cdf(b, uniform) - height_cdf(a, uniform);
+              mass += piece;
+              if (piece > best) {
+                best = piece;
+                centre = 0.5 * (std::max(a, -z_limit) + std::min(b, z_limit));
+              }
+            }
+            walk_p[q] = std::min(mass, tn.p[q]);
+            // the surviving part of a bin whose node falls: the nearest surviving node's destination
+            for (long k = 0; k < Q; ++k)
+              if (node_ok[k] && (dest[q] < 0 || std::abs(nz[k] - centre) < std::abs(nz[dest[q]] - centre))) dest[q] = k;
+            if (node_ok[q]) dest[q] = q;
           }
+        } else {
+          for (long q = 0; q < Q; ++q)
+            if (node_ok[q]) {
+              walk_p[q] = tn.p[q];
+              dest[q] = q;
+            }
+        }
+        for (long q = 0; q < Q; ++q) {
+          if (!node_ok[q] || outside) ++falls;
+          if (walk_p[q] <= 0.0 || dest[q] < 0 || outside) continue;
+          const double p = walk_p[q];
+          const long qd = dest[q];
           auto add = [&](long node, double wgt) {
             if (wgt == 0.0) return;
             if (st == states) {
-              start_to.emplace_back(node * Q + q, p * wgt);
+              start_to.emplace_back(node * Q + qd, p * wgt);
             } else {
-              trip.emplace_back(st, node * Q + q, p * wgt);
+              trip.emplace_back(st, node * Q + qd, p * wgt);
             }
           };
           if (st == states) {
@@ -388,6 +584,16 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       entry["markov_states"] = states;
       entry["markov_fall_transitions"] = falls;
       entry["markov_states_outside_mesh"] = outside_count;
+      entry["fall_probability"] = thresholds ? "thresholds" : "nodes";
+      if (thresholds) {
+        // how far the survived set is from one interval of landing heights
+        entry["markov_states_nodes_not_interval"] = not_interval_nodes;
+        entry["markov_states_not_interval"] = not_interval;
+        std::vector<double> iv = cuts.records[states]["survived"].get<std::vector<double>>();
+        for (double& z : iv) z *= sd;
+        entry["start_survived_heights"] = iv;  // from the cycle: survives for h in [a0, b0] u ...
+      }
+      entry["start_walk_probability"] = start_walk;
       entry["mesh_half_widths"] = geo.half;
     }
     if (mc.complete) {
