@@ -68,8 +68,12 @@
 // the conditional means: 41.2, 39.6), so their agreement was a cancellation: their Q error (+2.6
 // steps at Q = 11) offset an error of the other sign. Converged in mesh and Q the chain lies about
 // 8% under the Monte Carlo interval on the compass gait and 2-3% on the simplest walker: it falls
-// too often, presumably from the reduction (the compass gait's third multiplier, 0.13, is dropped
-// each step), which neither the nodes nor the thresholds touch.
+// too often. Part of it is the reduction (the compass gait's third multiplier, 0.13, is dropped each
+// step), measured by a Monte Carlo that applies it: the same 3000 random streams walked with the
+// post-impact state projected onto the mesh plane before each step (the fall test from the true
+// state, as the chain does) give 40.53 mean steps against 42.79 unprojected, i.e. ~5% of the ~9%; the
+// rest is the chain's discretisation of the dynamics (mesh and terrain nodes). Neither the node
+// placement nor the thresholds touch the reduction; a mesh over the third mode would.
 // Linear stays the default interpolation.
 #include <Eigen/Sparse>
 #include <algorithm>
