@@ -3,18 +3,7 @@
 # output written), labelled numerical failures. Usage: cli_test.sh STRIDEMAP_BINARY DATA_DIR
 set -u
 bin="$1"; data="$2"
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fails=0; passes=0
-ok() { passes=$((passes+1)); }
-bad() { echo "FAIL: $*"; fails=$((fails+1)); }
-expect_code() {  # expected_code description command...
-  local want="$1" what="$2"; shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
-  if [ "$got" = "$want" ]; then ok; else bad "$what: exit $got, wanted $want; stderr: $(head -c 300 "$tmp/err")"; fi
-}
-expect_err() {  # substring description
-  if grep -q -- "$1" "$tmp/err"; then ok; else bad "$2: stderr lacks '$1': $(head -c 300 "$tmp/err")"; fi
-}
+source "$(dirname "$0")/cli_lib.sh"
 json_keys() {  # file keys...
   local f="$1"; shift
   /usr/bin/python3 - "$f" "$@" <<'PY' || return 1
@@ -122,5 +111,4 @@ pid=$!; sleep 0.3; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 cmp -s "$tmp/sm1/stability_map.csv" "$tmp/sm2/stability_map.csv" && ok || bad "resumed stability map differs"
 expect_code 2 "journal of another run" bash -c "mkdir -p '$tmp/sm3' && printf '{\"fingerprint\":\"x\"}\n' > '$tmp/sm3/.journal-stability-map.jsonl' && '$bin' stability-map '$data/compass_gait.yaml' --x ground.slope:0.03:0.09:3 --y model.hip_mass:6:14:2 --out '$tmp/sm3'"
 
-echo "$passes passed, $fails failed"
-[ "$fails" = 0 ]
+finish

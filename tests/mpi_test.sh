@@ -3,10 +3,7 @@
 # resumed. Usage: mpi_test.sh MPIRUN STRIDEMAP_BINARY DATA_DIR
 set -u
 mpirun="$1"; bin="$2"; data="$3"
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fails=0; passes=0
-ok() { passes=$((passes+1)); }
-bad() { echo "FAIL: $*"; fails=$((fails+1)); }
+source "$(dirname "$0")/cli_lib.sh"
 mpi=("$mpirun" --allow-run-as-root --oversubscribe -n 2)
 for m in survival push_limit mfpt; do
   case $m in
@@ -44,5 +41,4 @@ ls "$tmp/two"/survival.survival.journal.rank0of2 "$tmp/two"/survival.survival.jo
   --set disturbance.terrain.height_sd=0.002 --set robustness.samples=9 --set robustness.steps=10 >/dev/null 2>"$tmp/err" \
   && grep -q " 0 samples computed" "$tmp/err" && ok || bad "rerun under MPI did not resume: $(cat "$tmp/err")"
 cmp -s "$tmp/one/survival.csv" "$tmp/two/survival.csv" && ok || bad "resumed CSV differs"
-echo "$passes passed, $fails failed"
-[ "$fails" = 0 ]
+finish

@@ -4,16 +4,7 @@
 # with the files of an uninterrupted run. Usage: robustness_cli_test.sh STRIDEMAP_BINARY DATA_DIR
 set -u
 bin="$1"; data="$2"
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fails=0; passes=0
-ok() { passes=$((passes+1)); }
-bad() { echo "FAIL: $*"; fails=$((fails+1)); }
-expect_code() {  # expected_code description command...
-  local want="$1" what="$2"; shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
-  if [ "$got" = "$want" ]; then ok; else bad "$what: exit $got, wanted $want; stderr: $(head -c 300 "$tmp/err")"; fi
-}
-expect_err() { if grep -q -- "$1" "$tmp/err"; then ok; else bad "$2: stderr lacks '$1': $(head -c 300 "$tmp/err")"; fi; }
+source "$(dirname "$0")/cli_lib.sh"
 
 expect_code 0 "help" "$bin" robustness --help
 
@@ -46,43 +37,37 @@ expect_code 2 "controller noise on a passive model" "$bin" robustness "$data/sim
   --set "disturbance.sensor.q_sd=[0.01,0,0]"
 expect_err "disturbance.sensor.q_sd" "noise on a passive model names the key"
 
-# SIGKILL in the middle of a run, then the same command again: the files of an uninterrupted run
+# SIGKILL in the middle of a run, then the same command again: the files of an uninterrupted run.
+# kill_and_resume NAME JOURNAL LINES CHECK_RESUMED FILE... runs "${run[@]}" into $tmp/NAME_full, and
+# into $tmp/NAME_killed killed once JOURNAL (relative to the output) has LINES lines, then again.
+kill_and_resume() {
+  local name="$1" journal="$tmp/${1}_killed/$2" lines="$3" check_resumed="$4"; shift 4
+  "${run[@]}" --out "$tmp/${name}_full" >/dev/null 2>&1 && ok || bad "$name: uninterrupted run"
+  "${run[@]}" --out "$tmp/${name}_killed" >/dev/null 2>&1 &
+  local pid=$!
+  for _ in $(seq 1 500); do
+    [ -f "$journal" ] && [ "$(wc -l < "$journal")" -ge "$lines" ] && break
+    sleep 0.01
+  done
+  kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+  [ ! -e "$tmp/${name}_killed/$1" ] && ok || bad "$name: the killed run wrote its final files (it finished too early to test resume)"
+  "${run[@]}" --out "$tmp/${name}_killed" >/dev/null 2>"$tmp/resume_err" && ok || bad "$name: resumed run"
+  if [ "$check_resumed" = yes ]; then
+    grep -q "resumed from the journal" "$tmp/resume_err" && ! grep -q " 0 resumed" "$tmp/resume_err" && ok \
+      || bad "$name: the rerun did not resume: $(cat "$tmp/resume_err")"
+  fi
+  local f
+  for f in "$@"; do
+    cmp -s "$tmp/${name}_full/$f" "$tmp/${name}_killed/$f" && ok || bad "$name: $f after kill and resume differs"
+  done
+}
 run=("$bin" robustness "$data/controlled_spline.yaml" --measure survival --threads 2
      --set disturbance.terrain.height_sd=0.002 --set robustness.samples=160 --set robustness.steps=12)
-"${run[@]}" --out "$tmp/full" >/dev/null 2>&1 && ok || bad "uninterrupted run"
-"${run[@]}" --out "$tmp/killed" >/dev/null 2>&1 &
-pid=$!
-journal="$tmp/killed/survival.survival.journal"
-for _ in $(seq 1 400); do
-  [ -f "$journal" ] && [ "$(wc -l < "$journal")" -ge 30 ] && break
-  sleep 0.02
-done
-kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
-[ ! -e "$tmp/killed/survival.csv" ] && ok || bad "the killed run wrote its final files (it finished too early to test resume)"
-"${run[@]}" --out "$tmp/killed" >/dev/null 2>"$tmp/resume_err" && ok || bad "resumed run"
-grep -q "resumed from the journal" "$tmp/resume_err" && ! grep -q " 0 resumed" "$tmp/resume_err" && ok \
-  || bad "the rerun did not resume: $(cat "$tmp/resume_err")"
-cmp -s "$tmp/full/survival.csv" "$tmp/killed/survival.csv" && ok || bad "CSV after kill and resume differs"
-cmp -s "$tmp/full/survival.json" "$tmp/killed/survival.json" && ok || bad "JSON after kill and resume differs"
-
+kill_and_resume survival survival.survival.journal 30 yes survival.csv survival.json
 # the same along a continued branch: killed while its third parameter value is being swept
 run=("$bin" robustness "$data/compass_gait.yaml" --measure survival --along ground.slope=0.03:0.07:5 --threads 2
      --set disturbance.terrain.height_sd=0.002 --set robustness.samples=100 --set robustness.steps=30)
-"${run[@]}" --out "$tmp/along_full" >/dev/null 2>&1 && ok || bad "uninterrupted run along a branch"
-"${run[@]}" --out "$tmp/along_killed" >/dev/null 2>&1 &
-pid=$!
-journal="$tmp/along_killed/survival.along2.survival.journal"
-for _ in $(seq 1 500); do
-  [ -f "$journal" ] && [ "$(wc -l < "$journal")" -ge 20 ] && break
-  sleep 0.01
-done
-kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
-[ ! -e "$tmp/along_killed/survival_along.csv" ] && ok || bad "the killed along run wrote its final files (finished too early)"
-"${run[@]}" --out "$tmp/along_killed" >/dev/null 2>&1 && ok || bad "resumed along run"
-cmp -s "$tmp/along_full/survival_along.csv" "$tmp/along_killed/survival_along.csv" && ok \
-  || bad "along CSV after kill and resume differs"
-cmp -s "$tmp/along_full/survival_along.json" "$tmp/along_killed/survival_along.json" && ok \
-  || bad "along JSON after kill and resume differs"
+kill_and_resume along survival.along2.survival.journal 20 no survival_along.csv survival_along.json
 
 # figures from the outputs (analysis/plot_robustness.py)
 src="$(cd "$data/.." && pwd)"
@@ -186,5 +171,4 @@ for f in along/push_limit_along.png along/push_limit_along.svg cmp/survival_comp
   [ -s "$tmp/$f" ] && ok || bad "missing figure $f"
 done
 
-echo "$passes passed, $fails failed"
-[ "$fails" = 0 ]
+finish

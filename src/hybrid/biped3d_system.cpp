@@ -109,15 +109,7 @@ void Biped3dSystem::rhs_perturbed(double t, const StateT<T>& x, const Mode& mode
         r[i] += b[i];
       }
     }
-    if (mode.locked) {  // qdd3 = 0; rows 1-2 give qdd1, qdd2; row 3 the lock's multiplier (Eq. 21)
-      const T det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
-      qdd[0] = (r[0] * A(1, 1) - A(0, 1) * r[1]) / det;
-      qdd[1] = (A(0, 0) * r[1] - A(1, 0) * r[0]) / det;
-      qdd[2] = T(0.0);
-      lambda = A(2, 0) * qdd[0] + A(2, 1) * qdd[1] - r[2];
-    } else {
-      qdd = A.inverse() * r;
-    }
+    solve_accelerations(A, r, mode.locked, qdd, lambda);
     if (!saturate_) break;
     int worst = -1;
     double excess = 0.0, worst_tau = 0.0;

@@ -57,10 +57,7 @@ class ConcreteMap final : public ReturnMap {
   // always mode0.side, followed by the mirror.
   MapEvaluation evaluate_segment(int k, const Eigen::VectorXd& x0, bool with_jacobian) override {
     MapEvaluation ev;
-    const bool stride = sc_.map == "stride";
-    Mode m = sc_.mode0;
-    if (stride && k % 2 == 1) m.side = -m.side;
-    const StepResult<N> r = sim_->step(State(x0), m, with_jacobian);
+    const StepResult<N> r = sim_->step(State(x0), chain_mode(k), with_jacobian);
     ev.stats.add(r.stats);
     ev.steps.push_back(summarize_step(r));
     if (r.outcome != Outcome::kWalking) {
@@ -74,7 +71,7 @@ class ConcreteMap final : public ReturnMap {
     ev.length = r.step_length;
     State x = r.x_plus;
     Jacobian J = r.jacobian;
-    if (!stride && r.mode_plus.side != sc_.mode0.side) {  // step map: mirror back to the starting side
+    if (mirrors_back(r.mode_plus)) {  // step map: mirror back to the starting side
       x = System::mirror(x);
       if (with_jacobian) J = mirror_matrix() * J;
     }
@@ -101,9 +98,7 @@ class ConcreteMap final : public ReturnMap {
       }
       return ev;
     }
-    const bool stride = sc_.map == "stride";
-    Mode m = sc_.mode0;
-    if (stride && seg.step % 2 == 1) m.side = -m.side;
+    Mode m = chain_mode(seg.step);
     m.armed = seg.armed;
     m.locked = seg.locked;
     const StepResult<N> r = sim_->segment(State(x0), m, t0, seg.end, seg.duration, with_jacobian);
@@ -115,7 +110,7 @@ class ConcreteMap final : public ReturnMap {
     State x = r.x_plus;
     Jacobian J = r.jacobian;
     State dt0 = r.dx_dt0;
-    if (seg.end == SegmentEnd::kHeelStrike && !stride && r.mode_plus.side != sc_.mode0.side) {
+    if (seg.end == SegmentEnd::kHeelStrike && mirrors_back(r.mode_plus)) {
       x = System::mirror(x);
       if (with_jacobian) {
         J = mirror_matrix() * J;
@@ -151,11 +146,8 @@ class ConcreteMap final : public ReturnMap {
       plan.ok = true;
       return plan;
     }
-    const bool stride = sc_.map == "stride";
     for (int k = 0; k < n; ++k) {
-      Mode m = sc_.mode0;
-      if (stride && k % 2 == 1) m.side = -m.side;
-      const StepResult<N> r = sim_->step(State(x), m, false);
+      const StepResult<N> r = sim_->step(State(x), chain_mode(k), false);
       if (r.outcome != Outcome::kWalking) {
         plan.detail = "the guess falls in step " + std::to_string(k + 1) + " (" + outcome_name(r.outcome) +
                       "): no mode sequence";
@@ -260,6 +252,16 @@ class ConcreteMap final : public ReturnMap {
   }
 
  private:
+  // The mode the k-th step of the chain starts in: support side mode0.side * (-1)^k for the stride
+  // map, always mode0.side for the step map (whose steps end with the mirror).
+  Mode chain_mode(int k) const {
+    Mode m = sc_.mode0;
+    if (sc_.map == "stride" && k % 2 == 1) m.side = -m.side;
+    return m;
+  }
+  // The step map mirrors a step that ends on the other side back to the starting side.
+  bool mirrors_back(const Mode& after) const { return sc_.map != "stride" && after.side != sc_.mode0.side; }
+
   void rebuild() {
     sc_ = build_scenario(config_);
     sim_ = std::make_unique<HybridSimulator<System>>(std::get<System>(sc_.system), sc_.integrator);

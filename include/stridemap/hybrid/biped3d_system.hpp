@@ -135,16 +135,7 @@ class Biped3dSystem {
     }
     Vec3T<T> qdd;
     T lambda = T(0.0);
-    if (mode.locked) {
-      // qdd3 = 0; rows 1-2 give qdd1, qdd2; row 3 gives the multiplier (Eq. 21).
-      const T det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
-      qdd[0] = (r[0] * A(1, 1) - A(0, 1) * r[1]) / det;
-      qdd[1] = (A(0, 0) * r[1] - A(1, 0) * r[0]) / det;
-      qdd[2] = T(0.0);
-      lambda = A(2, 0) * qdd[0] + A(2, 1) * qdd[1] - r[2];
-    } else {
-      qdd = A.inverse() * r;  // 3x3 cofactor inverse: no allocation, works for Jets
-    }
+    solve_accelerations(A, r, mode.locked, qdd, lambda);
     xd.template head<3>() = qd;
     xd.template tail<3>() = qdd;
     if constexpr (std::is_same_v<T, double>) {
@@ -236,6 +227,20 @@ class Biped3dSystem {
   double hip_height(const State& x) const { return model_.hip_height(x.head<3>()); }
 
  private:
+  // A qdd = r, with the hip locked (Eqs. 19-21): qdd3 = 0, rows 1-2 give qdd1 and qdd2, row 3 the
+  // lock's multiplier lambda. Free: the 3x3 cofactor inverse (no allocation, works for Jets).
+  template <class T>
+  static void solve_accelerations(const Mat3T<T>& A, const Vec3T<T>& r, bool locked, Vec3T<T>& qdd, T& lambda) {
+    if (locked) {
+      const T det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+      qdd[0] = (r[0] * A(1, 1) - A(0, 1) * r[1]) / det;
+      qdd[1] = (A(0, 0) * r[1] - A(1, 0) * r[0]) / det;
+      qdd[2] = T(0.0);
+      lambda = A(2, 0) * qdd[0] + A(2, 1) * qdd[1] - r[2];
+    } else {
+      qdd = A.inverse() * r;
+    }
+  }
   template <class T>
   static double scalar_value(const T& v) {
     if constexpr (std::is_same_v<T, double>) {

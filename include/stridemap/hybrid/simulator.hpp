@@ -284,8 +284,9 @@ class HybridSimulator {
           const JetState xj = seed(x);
           const JetState xpj = sys_.template reset<Jet>(xj, mode_);
           const Jacobian D = jacobian_of(xpj);
-          if (segment) segment_time_derivatives(res, event, t, x, mode_, Phi, f0, D);
-          Phi = D * terminal_projection(event, t, x, mode_) * Phi;
+          const EventGeometry e = event_geometry(event, t, x, mode_);
+          if (segment) segment_time_derivatives(res, e, Phi, f0, D);
+          Phi = D * terminal_projection(e) * Phi;
           res.jacobian = Phi;
           res.has_jacobian = true;
         }
@@ -311,15 +312,16 @@ class HybridSimulator {
         if (sens) {
           Jacobian D = Jacobian::Identity();
           D(N - 1, N - 1) = 0.0;
-          segment_time_derivatives(res, event, t, x, mode_, Phi, f0, D);
-          res.jacobian = D * terminal_projection(event, t, x, mode_) * Phi;
+          const EventGeometry e = event_geometry(event, t, x, mode_);
+          segment_time_derivatives(res, e, Phi, f0, D);
+          res.jacobian = D * terminal_projection(e) * Phi;
           res.has_jacobian = true;
         }
         mode_ = after;
         flush_stats();
         return res;
       }
-      if (sens) Phi = saltation(event, t, x, mode_, t, xa, after, Jacobian::Identity()) * Phi;
+      if (sens) Phi = saltation(event_geometry(event, t, x, mode_), t, xa, after, Jacobian::Identity()) * Phi;
       mode_ = after;
       x = xa;
       restart = true;
@@ -336,17 +338,28 @@ class HybridSimulator {
     return true;
   }
 
-  // Start-time derivatives of an event-terminated segment (see segment()).
-  void segment_time_derivatives(StepResult<N>& res, int root, double t, const State& xm, const Mode& mm,
-                                const Jacobian& Phi, const State& f0, const Jacobian& D) const {
+  // An event at (t, x-) in mode m-: the guard's gradient, the field before it, and the rate at which
+  // the guard crosses zero (grad_h . f-); shared by every event derivative below.
+  struct EventGeometry {
+    State grad, fm;
+    double rate;
+  };
+  EventGeometry event_geometry(int root, double t, const State& xm, const Mode& mm) const {
     const Jet h = sys_.template guard<Jet>(root, seed(xm), mm);
-    const Eigen::Matrix<double, N, 1> grad = h.v;
-    const State fm = field(t, xm, mm);
-    const double rate = grad.dot(fm);
+    EventGeometry e;
+    e.grad = h.v;
+    e.fm = field(t, xm, mm);
+    e.rate = e.grad.dot(e.fm);
+    return e;
+  }
+
+  // Start-time derivatives of an event-terminated segment (see segment()).
+  void segment_time_derivatives(StepResult<N>& res, const EventGeometry& e, const Jacobian& Phi, const State& f0,
+                                const Jacobian& D) const {
     const State phi_t = -Phi * f0;  // dx(t)/dt0 at fixed t
-    res.dt_dx0 = -grad.transpose() * Phi / rate;
-    res.dt_dt0 = -grad.dot(phi_t) / rate;
-    res.dx_dt0 = D * (phi_t + fm * res.dt_dt0);
+    res.dt_dx0 = -e.grad.transpose() * Phi / e.rate;
+    res.dt_dt0 = -e.grad.dot(phi_t) / e.rate;
+    res.dx_dt0 = D * (phi_t + e.fm * res.dt_dt0);
   }
 
   // Keeps a copy of the system while a step disturbance changes it; restores it on every return.
@@ -370,20 +383,13 @@ class HybridSimulator {
   // The step ends at heel strike, so its final time is the event time itself: the state just after
   // impact is Delta(x(tau(x0))) and d/dx0 = D_Delta (I - f- grad_h^T / (grad_h . f-)) Phi. (The
   // saltation matrix proper, with f+, belongs to events after which the flow goes on.)
-  Jacobian terminal_projection(int root, double t, const State& xm, const Mode& mm) const {
-    const Jet h = sys_.template guard<Jet>(root, seed(xm), mm);
-    const Eigen::Matrix<double, N, 1> grad = h.v;
-    const State fm = field(t, xm, mm);
-    return Jacobian::Identity() - fm * grad.transpose() / grad.dot(fm);
+  Jacobian terminal_projection(const EventGeometry& e) const {
+    return Jacobian::Identity() - e.fm * e.grad.transpose() / e.rate;
   }
 
-  Jacobian saltation(int root, double t_minus, const State& xm, const Mode& mm, double t_plus, const State& xp,
-                     const Mode& mp, const Jacobian& D) const {
-    const Jet h = sys_.template guard<Jet>(root, seed(xm), mm);
-    const Eigen::Matrix<double, N, 1> grad = h.v;
-    const State fm = field(t_minus, xm, mm), fp = field(t_plus, xp, mp);
-    const double rate = grad.dot(fm);
-    return D + (fp - D * fm) * grad.transpose() / rate;
+  Jacobian saltation(const EventGeometry& e, double t_plus, const State& xp, const Mode& mp, const Jacobian& D) const {
+    const State fp = field(t_plus, xp, mp);
+    return D + (fp - D * e.fm) * e.grad.transpose() / e.rate;
   }
 
   StepResult<N>& fail(StepResult<N>& res, Outcome o, const std::string& detail, double t, const State& x) {
