@@ -71,6 +71,9 @@ void print_text(const MeasureResult& r) {
         std::printf(" [%.4g, %.4g]", e["ci"][0].get<double>(), e["ci"][1].get<double>());
       if (e.contains("markov_within_ci")) std::printf(" (%s)", e["markov_within_ci"].get<bool>() ? "agree" : "disagree");
       std::printf(" steps\n");
+      if (e.contains("markov_exit_probability"))
+        std::printf("  the chain's walks leave its mesh (counted as falls) with probability %.3g\n",
+                    e["markov_exit_probability"].get<double>());
     }
   }
   if (!r.complete) std::printf("incomplete: rerun the same command to continue\n");

@@ -505,6 +505,25 @@ TEST(Measures, MfptFallThresholdsBracketTheFall) {
   EXPECT_LT(e["start_walk_probability"].get<double>(), 1.0);
 }
 
+// The chance that the chain's walk ends at the mesh's edge: a probability (linear weights keep the
+// chain stochastic), nearly 1 for a mesh half a standard deviation wide, and smaller for a wide one.
+TEST(Measures, MfptMeshExitProbability) {
+  Config c = data("compass_gait.yaml");
+  c.set_value("disturbance.terrain.height_sd", 0.004);
+  c.set_value("robustness.mfpt.mesh", 15.0);
+  c.set_value("robustness.mfpt.terrain_nodes", 5.0);
+  c.set_value("robustness.mfpt.samples", 10.0);
+  auto exit_probability = [&](double sigmas) {
+    c.set_value("robustness.mfpt.mesh_sigmas", sigmas);
+    return run_measure("mfpt", c, threads(2)).summary["results"][0]["markov_exit_probability"].get<double>();
+  };
+  const double narrow = exit_probability(0.5), wide = exit_probability(8.0);
+  EXPECT_GT(narrow, 0.9);
+  EXPECT_LE(narrow, 1.0 + 1e-12);
+  EXPECT_GE(wide, -1e-12);
+  EXPECT_LT(wide, narrow);
+}
+
 // The interpolation only changes the chain built from the sweeps: a cubic run reuses the journaled
 // sweeps of a linear one and changes the chain's figure alone.
 TEST(Measures, MfptInterpolationReusesTheSweeps) {

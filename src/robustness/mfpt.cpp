@@ -75,6 +75,24 @@
 // rest is the chain's discretisation of the dynamics (mesh and terrain nodes). Neither the node
 // placement nor the thresholds touch the reduction; a mesh over the third mode would.
 // Linear stays the default interpolation.
+// Mesh exits (markov_exit_probability, printed): the probability that a walk of the chain from the
+// cycle ends by walking to a state outside the mesh, which it counts as a fall (a second solve with
+// the same factorisation). Measured, simplest walker as above, cubic, 27 nodes, Q = 11: 0.345 at
+// mesh_sigmas 8 (chain 28.88), 0.317 at 12 (28.59): a third of the chain's walks end at the mesh's
+// edge, not at a fall, even 12 linearised standard deviations out: the walks that fall wander far
+// beyond the linearised spread first (the basin is long), so the box is a real part of the error
+// and not only its resolution.
+// Tried and not kept (branch mfpt-section-experiment): a chain on the legs-pass section (a section
+// the landing height does not move, 3-D for both walkers, no terrain memory, no mode dropped).
+// Its mesh has one axis two orders thinner than the others at 8 sd (simplest walker 3.4e-4
+// against 0.127 and 0.059; compass gait 0.006 against 1.06 and 0.35: the flat-ground images lie on a
+// curved surface, the landing height and the small third multiplier give its thickness), and
+// the surface's own curvature over the box (0.03) is 100 times that thickness (a least-squares
+// cubic surface leaves 2e-4), so walks left the box by curvature (exit probability 0.84-1.10 at 11-31 nodes, 8-24 sd; cubic
+// weights, which can be negative, let it pass 1); with
+// the thin axis clamped they still left it (0.55-0.75) and the chain did not converge (38.7, 26.4,
+// 28.5 at 11, 21, 31 nodes per axis). A chain that converges needs a mesh shaped to the basin, not
+// to the linearised spread.
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
@@ -480,6 +498,9 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       // dropped before its step, which the map's structural zero multipliers forget to first order.
       std::vector<Eigen::Triplet<double>> trip;
       Eigen::VectorXd walk_on = Eigen::VectorXd::Zero(states);  // T 1: probability of walking on
+      // probability of a step that walks to a state outside the mesh (counted as a fall)
+      Eigen::VectorXd exit_on = Eigen::VectorXd::Zero(states);
+      double start_exit = 0.0;
       long falls = 0, outside_count = 0, not_interval_nodes = 0, not_interval = 0;
       const std::vector<double>& edges = tn.edges;
       std::vector<double> nz(hq.size());
@@ -556,6 +577,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
         }
         for (long q = 0; q < Q; ++q) {
           if (!node_ok[q] || outside) ++falls;
+          if (outside && walk_p[q] > 0.0 && dest[q] >= 0) (st == states ? start_exit : exit_on[st]) += walk_p[q];
           if (walk_p[q] <= 0.0 || dest[q] < 0 || outside) continue;
           const double p = walk_p[q];
           const long qd = dest[q];
@@ -582,8 +604,15 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       const Eigen::SparseMatrix<double> M = I - T;
       Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(M);
       const Eigen::VectorXd m = lu.solve(walk_on);  // expected steps walked from each state
-      double m_start = start_walk;
-      for (const auto& [col, wgt] : start_to) m_start += wgt * m[col];
+      const Eigen::VectorXd m_exit = lu.solve(exit_on);  // probability of ending by leaving the mesh
+      double m_start = start_walk, exit_start = start_exit;
+      for (const auto& [col, wgt] : start_to) {
+        m_start += wgt * m[col];
+        exit_start += wgt * m_exit[col];
+      }
+      // A walk from the cycle ends by leaving the mesh (not by a fall) with this probability: the
+      // chain counts it as a fall, so the mesh is too small unless it is small against 1.
+      entry["markov_exit_probability"] = exit_start;
       entry["markov"] = m_start;
       entry["markov_states"] = states;
       entry["markov_fall_transitions"] = falls;
