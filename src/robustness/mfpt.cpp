@@ -77,11 +77,12 @@
 // Linear stays the default interpolation.
 // Mesh exits (markov_exit_probability, printed): the probability that a walk of the chain from the
 // cycle ends by walking to a state outside the mesh, which it counts as a fall (a second solve with
-// the same factorisation). Measured, simplest walker as above, cubic, 27 nodes, Q = 11: 0.345 at
-// mesh_sigmas 8 (chain 28.88), 0.317 at 12 (28.59): a third of the chain's walks end at the mesh's
-// edge, not at a fall, even 12 linearised standard deviations out: the walks that fall wander far
-// beyond the linearised spread first (the basin is long), so the box is a real part of the error
-// and not only its resolution.
+// the same factorisation). Measured: simplest walker as above (cubic, 27 nodes, Q = 11) 0.345 at
+// mesh_sigmas 8 (chain 28.88), 0.317 at 12 (28.59); compass gait, sd 2.5 mm, cubic, Q = 11: 0.230
+// at 8 sd and 51 nodes (38.57), 0.206 at 12 sd and 75 nodes (38.63), 0.198 at 16 sd and 101 nodes
+// (38.63). A fifth to a third of the chain's walks end at the mesh's edge, yet a box twice as wide
+// leaves the chain's figure where it was: they leave by a large jump from states next to a fall, and
+// would fall next. The box is not the chain's error.
 // Tried and not kept (branch mfpt-section-experiment): a chain on the legs-pass section (a section
 // the landing height does not move, 3-D for both walkers, no terrain memory, no mode dropped).
 // Its mesh has one axis two orders thinner than the others at 8 sd (simplest walker 3.4e-4
