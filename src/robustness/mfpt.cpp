@@ -84,16 +84,15 @@
 // leaves the chain's figure where it was: they leave by a large jump from states next to a fall, and
 // would fall next. The box is not the chain's error.
 // Tried and not kept (branch mfpt-section-experiment): a chain on the legs-pass section (a section
-// the landing height does not move, 3-D for both walkers, no terrain memory, no mode dropped).
-// Its mesh has one axis two orders thinner than the others at 8 sd (simplest walker 3.4e-4
-// against 0.127 and 0.059; compass gait 0.006 against 1.06 and 0.35: the flat-ground images lie on a
-// curved surface, the landing height and the small third multiplier give its thickness), and
-// the surface's own curvature over the box (0.03) is 100 times that thickness (a least-squares
-// cubic surface leaves 2e-4), so walks left the box by curvature (exit probability 0.84-1.10 at 11-31 nodes, 8-24 sd; cubic
-// weights, which can be negative, let it pass 1); with
-// the thin axis clamped they still left it (0.55-0.75) and the chain did not converge (38.7, 26.4,
-// 28.5 at 11, 21, 31 nodes per axis). A chain that converges needs a mesh shaped to the basin, not
-// to the linearised spread.
+// the landing height does not move, 3-D for both walkers, no terrain memory, no mode dropped). Its
+// mesh has one axis two orders thinner than the others at 8 sd (simplest walker 3.4e-4 against
+// 0.127 and 0.059; compass gait 0.006 against 1.06 and 0.35: the flat-ground images lie on a curved
+// surface, the landing height and the small third multiplier give its thickness), and the surface's
+// own curvature over the box (0.03) is 100 times that thickness (a least-squares cubic surface
+// leaves 2e-4), so walks left the box by curvature (exit probability 0.84-1.10 at 11-31 nodes, 8-24
+// sd; cubic weights, which can be negative, let it pass 1); with the thin axis clamped they still
+// left it (0.55-0.75) and the chain did not converge (38.7, 26.4, 28.5 at 11, 21, 31 nodes per
+// axis). That chain needs coordinates that follow the curved surface, not the linearised spread.
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
@@ -611,8 +610,8 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
         m_start += wgt * m[col];
         exit_start += wgt * m_exit[col];
       }
-      // A walk from the cycle ends by leaving the mesh (not by a fall) with this probability: the
-      // chain counts it as a fall, so the mesh is too small unless it is small against 1.
+      // A walk from the cycle ends by leaving the mesh (not by a fall) with this probability; the
+      // chain counts it as a fall (measured above: widening the box does not move the figure).
       entry["markov_exit_probability"] = exit_start;
       entry["markov"] = m_start;
       entry["markov_states"] = states;
