@@ -63,8 +63,8 @@ void BM_RightHandSideJacobian(benchmark::State& st) {
   }
 }
 
-void BM_Analyze(benchmark::State& st, bool with_fd) {
-  const Config c = spline_config("adams");
+void BM_Analyze(benchmark::State& st, const char* method, bool with_fd) {
+  const Config c = spline_config(method);
   for (auto _ : st) {
     auto map = make_return_map(c);
     AnalyzeOptions o;
@@ -75,6 +75,7 @@ void BM_Analyze(benchmark::State& st, bool with_fd) {
 }
 }  // namespace
 
+BENCHMARK_CAPTURE(BM_StrideMap, adams_inline, "adams_inline", false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_StrideMap, adams, "adams", false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_StrideMap, bdf, "bdf", false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_StrideMap, erk_fehlberg8, "erk", false)->Unit(benchmark::kMicrosecond);
@@ -82,6 +83,8 @@ BENCHMARK_CAPTURE(BM_StrideMap, adams_sensitivities, "adams", true)->Unit(benchm
 BENCHMARK_CAPTURE(BM_StrideMap, bdf_sensitivities, "bdf", true)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RightHandSide)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_RightHandSideJacobian)->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(BM_Analyze, without_fd, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Analyze, with_fd_check, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Analyze, without_fd, "adams_inline", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Analyze, with_fd_check, "adams_inline", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Analyze, without_fd_cvodes_adams, "adams", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Analyze, with_fd_check_cvodes_adams, "adams", true)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -4,6 +4,7 @@ add_executable(stridemap_tests
   test_compass_simplest.cpp
   test_impact.cpp
   test_simulation.cpp
+  test_adams_integrator.cpp
   test_config.cpp
   test_return_map.cpp
   test_multiple_shooting.cpp

@@ -57,9 +57,10 @@ Scenario build_scenario(const Config& c) {
   falls.max_step_time = c.number("falls.max_step_time");
   const double slope = c.number("ground.slope");
   const std::string method = c.string("integrator.method");
-  s.integrator.method = method == "bdf"   ? IntegratorMethod::kBDF
-                        : method == "erk" ? IntegratorMethod::kERK
-                                          : IntegratorMethod::kAdams;
+  s.integrator.method = method == "bdf"            ? IntegratorMethod::kBDF
+                        : method == "erk"          ? IntegratorMethod::kERK
+                        : method == "adams"        ? IntegratorMethod::kAdams
+                                                   : IntegratorMethod::kAdamsInline;
   s.integrator.rtol = c.number("integrator.rtol");
   s.integrator.atol = c.number("integrator.atol");
   s.integrator.max_steps = c.integer("integrator.max_steps");

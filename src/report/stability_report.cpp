@@ -201,9 +201,7 @@ json report_json(const ReturnMap& map, const StabilityAnalysis& a) {
                  {"attempts", a.attempts},
                  {"integrator_rtol", map.integrator().rtol},
                  {"integrator_atol", map.integrator().atol},
-                 {"integrator_method", map.integrator().method == IntegratorMethod::kBDF   ? "bdf"
-                                       : map.integrator().method == IntegratorMethod::kERK ? "erk"
-                                                                                            : "adams"}};
+                 {"integrator_method", integrator_method_name(map.integrator().method)}};
   if (!a.converged) {
     j["stable"] = false;
     j["fixed_point"] = nullptr;

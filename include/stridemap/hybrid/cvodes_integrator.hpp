@@ -18,10 +18,16 @@ namespace stridemap {
 
 // CVODES Adams (nonstiff, variable order) or BDF (stiff), or ARKODE's explicit Runge-Kutta of order 8
 // (Fehlberg 8(7), 13 stages); sensitivities come from CVODES in every case (ARKODE has no sensitivity module).
-enum class IntegratorMethod { kBDF, kAdams, kERK };
+// kAdamsInline: the same Adams method as CVODES's, on fixed-size arrays (hybrid/adams_integrator.hpp).
+enum class IntegratorMethod { kBDF, kAdams, kERK, kAdamsInline };
+
+// The config value of a method (integrator.method).
+inline const char* integrator_method_name(IntegratorMethod m) {
+  return m == IntegratorMethod::kBDF ? "bdf" : m == IntegratorMethod::kERK ? "erk" : m == IntegratorMethod::kAdamsInline ? "adams_inline" : "adams";
+}
 
 struct IntegratorOptions {
-  IntegratorMethod method = IntegratorMethod::kAdams;
+  IntegratorMethod method = IntegratorMethod::kAdamsInline;  // chosen by measurement (bench/bench_stride_map.cpp)
   double rtol = 1e-10;
   double atol = 1e-10;
   long max_steps = 200000;

@@ -24,11 +24,13 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "stridemap/hybrid/adams_integrator.hpp"
 #include "stridemap/hybrid/cvodes_integrator.hpp"
 #include "stridemap/hybrid/disturbance.hpp"
 #include "stridemap/hybrid/events.hpp"
@@ -84,6 +86,8 @@ class HybridSimulator {
     System::root_directions(dirs_);
     if (opt.method == IntegratorMethod::kERK) {
       integ_ = std::make_unique<ArkodeErkIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, opt);
+    } else if (opt.method == IntegratorMethod::kAdamsInline) {
+      integ_ = std::make_unique<AdamsIntegrator<N, System::kRoots>>(&inline_rhs_cb, &inline_root_cb, dirs_, this, opt);
     } else {
       cvodes_ = std::make_unique<CvodesIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, opt);
     }
@@ -433,6 +437,17 @@ class HybridSimulator {
     xd = out;
     return out.allFinite() ? 0 : 1;  // recoverable: CVODES retries with a smaller step
   }
+  static int inline_rhs_cb(double t, const double* y, double* ydot, void* ud) {
+    const auto* self = static_cast<const HybridSimulator*>(ud);
+    State out;
+    self->sys_.template rhs<double>(t, Eigen::Map<const State>(y), self->mode_, out);
+    std::memcpy(ydot, out.data(), sizeof(double) * N);
+    return out.allFinite() ? 0 : 1;  // recoverable: a smaller step is tried
+  }
+  static void inline_root_cb(double, const double* y, double* g, void* ud) {
+    const auto* self = static_cast<const HybridSimulator*>(ud);
+    self->sys_.guards(State(Eigen::Map<const State>(y)), self->mode_, g);
+  }
   static int root_cb(double, N_Vector y, double* g, void* ud) {
     const auto* self = static_cast<const HybridSimulator*>(ud);
     const Eigen::Map<const State> xm(N_VGetArrayPointer(y));
@@ -454,7 +469,7 @@ class HybridSimulator {
   IntegratorOptions opt_;
   int dirs_[System::kRoots];
   Mode mode_;
-  std::unique_ptr<ModeIntegrator> integ_;     // ERK, when chosen
+  std::unique_ptr<ModeIntegrator> integ_;     // ERK or inline Adams, when chosen
   std::unique_ptr<CvodesIntegrator> cvodes_;  // Adams/BDF, and every Jacobian
   ModeIntegrator* current_ = nullptr;
   IntegratorStats* stats_ = nullptr;
