@@ -74,6 +74,14 @@ void print_text(const MeasureResult& r) {
       if (e.contains("markov_exit_probability"))
         std::printf("  the chain's walks leave its mesh (counted as falls) with probability %.3g\n",
                     e["markov_exit_probability"].get<double>());
+      if (e.contains("projected_mc") && !e["projected_mc"].is_null()) {
+        long stand_in = 0;
+        for (const auto& [how, count] : e["projected_mc_outcomes"].items())
+          if (how.rfind("stand_in_", 0) == 0) stand_in += count.get<long>();
+        std::printf("  projected Monte Carlo (the chain's reduction, exact map and terrain): %.6g steps; %.3g of its "
+                    "walks end where the chain's stand-in state falls and the true state walks\n",
+                    e["projected_mc"].get<double>(), double(stand_in) / e["projected_mc_samples"].get<double>());
+      }
     }
   }
   if (!r.complete) std::printf("incomplete: rerun the same command to continue\n");

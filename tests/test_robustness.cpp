@@ -524,6 +524,47 @@ TEST(Measures, MfptMeshExitProbability) {
   EXPECT_LT(wide, narrow);
 }
 
+// The projected Monte Carlo walks the chain's reduction with the exact map: a walk of one step
+// applies no projection, so it is the Monte Carlo itself; every walk ends with a labelled outcome
+// (stand_in_*: the chain's stand-in state fell where the true state walked). On the simplest
+// walker the reduction is not the chain's error: the projected walks agree with the Monte Carlo
+// (measured with 4000 walks: 26.90 against 26.93 [26.25, 27.61]; the chain's 28.88 there is its
+// terrain-node discretisation, see src/robustness/mfpt.cpp).
+TEST(Measures, MfptProjectedMonteCarlo) {
+  Config c = data("compass_gait.yaml");
+  c.set_value("disturbance.terrain.height_sd", 0.004);
+  c.set_value("robustness.mfpt.mesh", 15.0);
+  c.set_value("robustness.mfpt.terrain_nodes", 5.0);
+  c.set_value("robustness.mfpt.samples", 100.0);
+  c.set_value("robustness.mfpt.projected_samples", 100.0);
+  c.set_value("robustness.mfpt.max_steps", 1.0);
+  {
+    const json e = run_measure("mfpt", c, threads(2)).summary["results"][0];
+    // one step each: censored walks, no fall (the cycle's step survives 4 mm), the same steps walked
+    const json only_walking = {{"walking", 100}};
+    EXPECT_EQ(e["projected_mc_outcomes"], only_walking) << e.dump();
+    EXPECT_EQ(e["ci"][0], 100.0) << e.dump();  // the Monte Carlo's lower bound: the same 100 steps
+  }
+  Config w = data("simplest_walker.yaml");
+  w.set_value("disturbance.terrain.height_sd", 3e-4);
+  w.set_value("robustness.mfpt.samples", 400.0);
+  w.set_value("robustness.mfpt.projected_samples", 400.0);
+  w.set_value("robustness.mfpt.max_steps", 5000.0);
+  w.set_value("robustness.mfpt.mesh_dims", 2.0);
+  w.set_value("robustness.mfpt.mesh", 27.0);
+  const json e = run_measure("mfpt", w, threads(2)).summary["results"][0];
+  long total = 0, stand_in = 0;
+  for (const auto& [how, n] : e["projected_mc_outcomes"].items()) {
+    total += n.get<long>();
+    if (how.rfind("stand_in_", 0) == 0) stand_in += n.get<long>();
+  }
+  EXPECT_EQ(total, 400);
+  EXPECT_GT(stand_in, 0);  // the stand-ins do fall: a fifth of the walks end so (measured 0.198)
+  const double projected = e["projected_mc"].get<double>();
+  EXPECT_GE(projected, e["ci"][0].get<double>()) << e.dump();
+  EXPECT_LE(projected, e["ci"][1].get<double>()) << e.dump();
+}
+
 // The interpolation only changes the chain built from the sweeps: a cubic run reuses the journaled
 // sweeps of a linear one and changes the chain's figure alone.
 TEST(Measures, MfptInterpolationReusesTheSweeps) {

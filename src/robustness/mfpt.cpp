@@ -83,6 +83,24 @@
 // (38.63). A fifth to a third of the chain's walks end at the mesh's edge, yet a box twice as wide
 // leaves the chain's figure where it was: they leave by a large jump from states next to a fall, and
 // would fall next. The box is not the chain's error.
+// Where the error is (robustness.mfpt.projected_samples, a Monte Carlo that applies the chain's
+// reduction with the exact map and terrain; compass gait as above, 8000 walks, the same streams):
+// projected 38.23 against Monte Carlo 42.09 and the chain's 38.57, so on the compass gait the chain's
+// error is its reduction (discretisation +0.9%); 24% of the projected walks end because the stand-in
+// x* + V R (x - x*) falls where the true state walked (the chain's absorbing "no such state"). On
+// the simplest walker (27 nodes, 2-D, cubic, Q = 11, 4000 walks) projected 26.90 against Monte Carlo
+// 26.93 [26.25, 27.61] and the chain's 28.88 (20% stand-in falls, cancelled by other effects): there
+// the error is the terrain nodes' (the Q table above). Tried for the reduction, not the fix:
+//   reduction = regression (V = Sigma R^T (R Sigma R^T)^-1: the dropped modes at their linearised
+//     conditional mean; stand-in falls 9%): chain 45.12, projected 43.63, the error changes sign;
+//   plus their conditional spread (three-point Gauss-Hermite along the direction that moves the next
+//     state most): chain 45.02, no change, not kept;
+//   a chain that remembers two terrain nodes (its states stand for P(P(x* + V s, h_a), h_b): the
+//     dropped deviation reaches the fall tests through two steps, second order in the dropped
+//     multiplier 0.13): 38.98 at 51 nodes (memory 1: 38.57), 41.27 at 31 (40.64), not kept.
+// So the stand-ins' falls, not the dropped dynamics, are the compass gait's error: what is left to
+// try is a stand-in that is a viable state (the empirical conditional mean of visited states, or a
+// point on the flat-ground post-impact manifold rather than on its tangent plane).
 // Tried and not kept (branch mfpt-section-experiment): a chain on the legs-pass section (a section
 // the landing height does not move, 3-D for both walkers, no terrain memory, no mode dropped). Its
 // mesh has one axis two orders thinner than the others at 8 sd (simplest walker 3.4e-4 against
@@ -98,6 +116,7 @@
 #include <cmath>
 #include <complex>
 #include <functional>
+#include <map>
 
 #include "measure_common.hpp"
 #include "stridemap/returnmap/return_map.hpp"
@@ -274,6 +293,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   Config sweeps_config = config;
   sweeps_config.erase("robustness.mfpt.interpolation");
   sweeps_config.erase("robustness.mfpt.fall_probability");
+  sweeps_config.erase("robustness.mfpt.projected_samples");
 
   // one-step map at the cycle, in the starting side's coordinates
   auto map = make_return_map(config);
@@ -345,6 +365,19 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   std::sort(geo.multiplier_abs.rbegin(), geo.multiplier_abs.rend());
   // linearised stationary covariance of the mesh coordinates: S = L S L^T + beta beta^T sd^2
   const Eigen::MatrixXd Ld = geo.R * A * geo.V;
+  if (config.string("robustness.mfpt.reduction") == "regression") {
+    // the chain's state x* + V s stands for every state with mesh coordinates s: take V as the
+    // regression of the whole state offset on s under the linearised stationary spread,
+    // V = Sigma R^T (R Sigma R^T)^-1 (Sigma = A Sigma A^T + b b^T, per unit sd^2; R V = I still), so
+    // the dropped modes are at their (linearised) conditional mean given s, not at zero
+    Eigen::MatrixXd Sigma = Eigen::MatrixXd::Zero(N, N);
+    for (int it = 0; it < 100000; ++it) {
+      const Eigen::MatrixXd next = A * Sigma * A.transpose() + bh * bh.transpose();
+      if ((next - Sigma).norm() <= 1e-15 * next.norm()) break;
+      Sigma = next;
+    }
+    geo.V = Sigma * geo.R.transpose() * (geo.R * Sigma * geo.R.transpose()).inverse();
+  }
   const Eigen::VectorXd bd = geo.R * bh;
   MeasureResult r;
   r.measure = "mfpt";
@@ -486,10 +519,65 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
           };
         },
         stage_options(base, "mfpt", std::string("mc_") + tag, sweeps_config, {{"roughness", sd}, {"max_steps", steps_cap}}));
-    r.complete = r.complete && markov_complete && mc.complete;
-    r.computed += built.computed + steps.computed + cuts.computed + mc.computed;
-    r.resumed += built.resumed + steps.resumed + cuts.resumed + mc.resumed;
+    // Projected Monte Carlo (robustness.mfpt.projected_samples walks, the same random streams as the
+    // first ones of the Monte Carlo): the chain without its discretisation. As in the chain, the
+    // walk's state x_k = P(y_{k-1}, h_{k-1}) is a true post-impact state from the stand-in
+    // y_{k-1} = x* + V R (x_{k-1} - x*) of its predecessor; step k falls or not from x_k, and walks
+    // on from y_k (two steps per step, the exact map and terrain). Chain - projected is the chain's
+    // discretisation (mesh, terrain nodes), projected - Monte Carlo its reduction; a walk whose
+    // stand-in falls where its true state walked ends as stand_in_<fall> (the chain's absorbing
+    // "no such state").
+    const long projected_samples = config.integer("robustness.mfpt.projected_samples");
+    SweepResult pmc;
+    if (projected_samples > 0) {
+      const MeshGeometry gp = geo;
+      pmc = run_sweep(
+          projected_samples,
+          [config, cc, spec, steps_cap, gp, biped]() -> SampleTask {
+            std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
+            return [w, cc, spec, steps_cap, gp, biped](long i) {
+              SampleDisturbances sdist(spec, static_cast<std::uint64_t>(i));
+              Eigen::VectorXd x = cc.ref.x, y = cc.ref.x;  // the state and its stand-in
+              long k = 0;
+              std::string outcome = "walking";
+              for (; k < steps_cap; ++k) {
+                const StepDisturbance& dk = sdist.step(k);
+                const StepSummary st = w->step(x, cc.ref.side, &dk);
+                if (st.outcome != Outcome::kWalking) {
+                  outcome = outcome_name(st.outcome);
+                  break;
+                }
+                const StepSummary sy = k > 0 ? w->step(y, cc.ref.side, &dk) : st;  // from the cycle: y = x
+                if (sy.outcome != Outcome::kWalking) {  // step k walked into a chain state that does not exist
+                  outcome = std::string("stand_in_") + outcome_name(sy.outcome);
+                  ++k;
+                  break;
+                }
+                x = biped ? w->mirror(sy.x_plus) : sy.x_plus;
+                y = cc.ref.x + gp.V * (gp.R * (x - cc.ref.x));
+              }
+              return json{{"sample", i}, {"steps", k}, {"fell", outcome != "walking"}, {"outcome", outcome}};
+            };
+          },
+          stage_options(base, "mfpt", std::string("projected_mc_") + tag, config,
+                        {{"roughness", sd}, {"max_steps", steps_cap}}));
+    }
+    r.complete = r.complete && markov_complete && mc.complete && (projected_samples == 0 || pmc.complete);
+    r.computed += built.computed + steps.computed + cuts.computed + mc.computed + pmc.computed;
+    r.resumed += built.resumed + steps.resumed + cuts.resumed + mc.resumed + pmc.resumed;
     json entry = {{"roughness", sd}};
+    if (projected_samples > 0 && pmc.complete) {
+      long F = 0, C = 0;
+      std::map<std::string, long> how;
+      for (const json& rec : pmc.records) {
+        F += rec["fell"].get<bool>();
+        C += rec["steps"].get<long>();
+        ++how[rec["outcome"].get<std::string>()];
+      }
+      entry["projected_mc"] = F > 0 ? json(double(C) / double(F)) : json();
+      entry["projected_mc_samples"] = projected_samples;
+      entry["projected_mc_outcomes"] = how;
+    }
     if (markov_complete) {
       // State (node, qp) stands for x(node, qp); a step from it with terrain node q walks (stage 2)
       // or falls, and its result x(node', q) is represented by the mesh coordinates of the state it
