@@ -153,3 +153,17 @@ TEST(AdamsIntegrator, SameStrideMapAsCvodesAdams) {
   EXPECT_NEAR(double(b.stats.steps), double(a.stats.steps), 0.02 * double(a.stats.steps));
   EXPECT_NEAR(double(b.stats.rhs_evals), double(a.stats.rhs_evals), 0.02 * double(a.stats.rhs_evals));
 }
+
+TEST(AdamsIntegrator, ZeroLengthRequestReturnsTheStart) {
+  // a request for the start time itself (a zero-length time slice) integrates nothing
+  Osc integ(&oscillator, &events, kDirs, nullptr, tol(1e-10));
+  double y[2] = {1.0, 0.0}, t = -1.0;
+  integ.reinit(0.0, y);
+  EXPECT_EQ(integ.advance(0.0, t, y), ModeIntegrator::Status::kReachedTime);
+  EXPECT_EQ(t, 0.0);
+  EXPECT_EQ(y[0], 1.0);
+  EXPECT_EQ(y[1], 0.0);
+  EXPECT_EQ(integ.stats().rhs_evals, 0);
+  EXPECT_EQ(integ.advance(1.0, t, y), ModeIntegrator::Status::kReachedTime);  // no root before pi/2
+  EXPECT_NEAR(y[0], std::cos(1.0), 1e-8);  // then integrates as usual (global error at t = 1: 1.1e-9)
+}

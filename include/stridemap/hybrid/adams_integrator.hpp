@@ -8,7 +8,10 @@
 // vector operations (function-pointer vector kernels, WRMS norms, Nordsieck updates on a
 // 6-dimensional state), 87% of the stride map's time. The method here is the same (Nordsieck array,
 // orders 1-12, fixed-point corrector with at most 3 iterations, error test and step/order selection
-// with CVODE's constants), so its step and order sequences are those of CVODES up to rounding.
+// with CVODE's constants); only the first step's size is estimated more simply than by cvHin, so
+// the step sequences coincide where that estimate is bounded alike. Measured on the stride map:
+// CVODES's 286 steps, 512 right-hand sides and 350 event-function evaluations exactly, the map
+// equal to 1e-8, in 134 us against 468 us (bench/bench_stride_map.cpp).
 //
 //   Nordsieck array z_j = h^j y^(j) / j!, j = 0..q; prediction z <- z A (Pascal triangle);
 //   correction y_n = z_0 + e, e = (h f(y_n) - z_1) / l_1 (fixed-point iteration), z_j += l_j e;
@@ -61,6 +64,11 @@ class AdamsIntegrator final : public ModeIntegrator {
 
   Status advance(double tout, double& t, double* y) override {
     for (int i = 0; i < NR; ++i) found_[i] = 0;
+    if (!started_ && tout <= tn_) {  // nothing to integrate (a zero-length request)
+      t = tn_;
+      std::memcpy(y, z_[0], sizeof(double) * N);
+      return Status::kReachedTime;
+    }
     if (!started_ && !start(tout, t, y)) return Status::kError;
     if (have_root_) {  // re-evaluate the event functions at the last root, in the caller's current mode
       have_root_ = false;
