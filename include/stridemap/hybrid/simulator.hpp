@@ -1,5 +1,7 @@
 // Hybrid simulation of a walking system (Biped3dSystem, CompassGaitSystem, SimplestWalkerSystem):
-// one step is a sequence of continuous modes integrated by CVODES with root finding, separated by the
+// one step is a sequence of continuous modes integrated with root finding (by default the inline
+// Adams integrator, hybrid/adams_integrator.hpp; CVODES or ARKODE on request, CVODES for every
+// Jacobian), separated by the
 // events of hybrid/events.hpp, and ended by heel strike (impact + relabelling) or a labelled fall.
 //
 // Optionally the step also returns its exact Jacobian d x+(next step) / d x0: forward sensitivities of
