@@ -98,9 +98,11 @@
 //   a chain that remembers two terrain nodes (its states stand for P(P(x* + V s, h_a), h_b): the
 //     dropped deviation reaches the fall tests through two steps, second order in the dropped
 //     multiplier 0.13): 38.98 at 51 nodes (memory 1: 38.57), 41.27 at 31 (40.64), not kept.
-// So the stand-ins' falls, not the dropped dynamics, are the compass gait's error: what is left to
-// try is a stand-in that is a viable state (the empirical conditional mean of visited states, or a
-// point on the flat-ground post-impact manifold rather than on its tangent plane).
+// Nor are the stand-ins' falls the error: a projected Monte Carlo that goes on from the true state
+// where a stand-in falls gives 38.45 (8000 walks; a local experiment, not kept): those walks would
+// have fallen soon. Which part of the reduction costs the compass gait's 9% is not established; a
+// stand-in on the flat-ground post-impact manifold rather than its tangent plane, or the empirical
+// conditional mean of visited states, are untried.
 // Tried and not kept (branch mfpt-section-experiment): a chain on the legs-pass section (a section
 // the landing height does not move, 3-D for both walkers, no terrain memory, no mode dropped). Its
 // mesh has one axis two orders thinner than the others at 8 sd (simplest walker 3.4e-4 against
