@@ -250,6 +250,18 @@ double chi2_quantile(double p, double k) {
   return k * t * t * t;
 }
 
+// Stationary covariance of the stable linear recursion e' = L e + w, Cov(w) = B: the fixed point of
+// S = L S L^T + B, by iteration from 0 to a relative change of 1e-15.
+Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& L, const Eigen::MatrixXd& B, int max_iterations) {
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(L.rows(), L.rows());
+  for (int it = 0; it < max_iterations; ++it) {
+    const Eigen::MatrixXd next = L * S * L.transpose() + B;
+    if ((next - S).norm() <= 1e-15 * next.norm()) break;
+    S = next;
+  }
+  return S;
+}
+
 constexpr double kThresholdSigmas = 8.0;       // outward search for a fall threshold (standard deviations)
 constexpr double kThresholdResolution = 1e-3;  // bisection stops at this width (standard deviations)
 
@@ -372,12 +384,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
     // regression of the whole state offset on s under the linearised stationary spread,
     // V = Sigma R^T (R Sigma R^T)^-1 (Sigma = A Sigma A^T + b b^T, per unit sd^2; R V = I still), so
     // the dropped modes are at their (linearised) conditional mean given s, not at zero
-    Eigen::MatrixXd Sigma = Eigen::MatrixXd::Zero(N, N);
-    for (int it = 0; it < 100000; ++it) {
-      const Eigen::MatrixXd next = A * Sigma * A.transpose() + bh * bh.transpose();
-      if ((next - Sigma).norm() <= 1e-15 * next.norm()) break;
-      Sigma = next;
-    }
+    const Eigen::MatrixXd Sigma = stationary_covariance(A, bh * bh.transpose(), 100000);
     geo.V = Sigma * geo.R.transpose() * (geo.R * Sigma * geo.R.transpose()).inverse();
   }
   const Eigen::VectorXd bd = geo.R * bh;
@@ -388,12 +395,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   for (size_t ir = 0; ir < roughness.size(); ++ir) {
     const double sd = roughness[ir];
     // stationary spread (Lyapunov, by iteration: the leading block is stable)
-    Eigen::MatrixXd Sg = Eigen::MatrixXd::Zero(geo.d, geo.d);
-    for (int it = 0; it < 10000; ++it) {
-      const Eigen::MatrixXd next = Ld * Sg * Ld.transpose() + bd * bd.transpose() * sd * sd;
-      if ((next - Sg).norm() <= 1e-15 * next.norm()) break;
-      Sg = next;
-    }
+    const Eigen::MatrixXd Sg = stationary_covariance(Ld, bd * bd.transpose() * sd * sd, 10000);
     geo.half.assign(static_cast<size_t>(geo.d), 0.0);
     for (int k = 0; k < geo.d; ++k) geo.half[k] = sigmas * std::sqrt(std::max(Sg(k, k), 1e-300));
     const TerrainNodes tn = terrain_nodes(sd, c.spec.terrain_uniform, Q, placement);

@@ -79,7 +79,7 @@ class AdamsIntegrator final : public ModeIntegrator {
       for (int i = 0; i < NR; ++i) active_[i] = glo_[i] != 0.0;
     }
     while (true) {
-      if (nst_ > 0 || tn_ != tlo_) {
+      if (nst_ > 0) {
         // the interval [tlo, thi] not yet searched for roots, ending at tout if the step passed it
         const bool past_tout = tn_ >= tout;
         const double thi = past_tout ? tout : tn_;
@@ -113,8 +113,6 @@ class AdamsIntegrator final : public ModeIntegrator {
   }
 
   const int* roots_found() const override { return found_; }
-  double current_step() const { return h_; }  // the step size of the last step taken
-  int current_order() const { return q_; }
   IntegratorStats stats() const override { return stats_; }
   const std::string& last_error() const override { return error_; }
 

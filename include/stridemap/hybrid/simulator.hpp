@@ -430,30 +430,24 @@ class HybridSimulator {
     rec.rows.push_back(std::move(row));
   }
 
-  static int rhs_cb(double t, N_Vector y, N_Vector ydot, void* ud) {
-    const auto* self = static_cast<const HybridSimulator*>(ud);
-    const Eigen::Map<const State> x(N_VGetArrayPointer(y));
-    Eigen::Map<State> xd(N_VGetArrayPointer(ydot));
-    State out;
-    self->sys_.template rhs<double>(t, State(x), self->mode_, out);
-    xd = out;
-    return out.allFinite() ? 0 : 1;  // recoverable: CVODES retries with a smaller step
-  }
+  // the closed-loop field and the event functions on plain arrays (the inline integrator) and on
+  // N_Vectors (CVODES, ARKODE)
   static int inline_rhs_cb(double t, const double* y, double* ydot, void* ud) {
     const auto* self = static_cast<const HybridSimulator*>(ud);
     State out;
     self->sys_.template rhs<double>(t, Eigen::Map<const State>(y), self->mode_, out);
     std::memcpy(ydot, out.data(), sizeof(double) * N);
-    return out.allFinite() ? 0 : 1;  // recoverable: a smaller step is tried
+    return out.allFinite() ? 0 : 1;  // recoverable: the integrator retries with a smaller step
   }
   static void inline_root_cb(double, const double* y, double* g, void* ud) {
     const auto* self = static_cast<const HybridSimulator*>(ud);
     self->sys_.guards(State(Eigen::Map<const State>(y)), self->mode_, g);
   }
-  static int root_cb(double, N_Vector y, double* g, void* ud) {
-    const auto* self = static_cast<const HybridSimulator*>(ud);
-    const Eigen::Map<const State> xm(N_VGetArrayPointer(y));
-    self->sys_.guards(State(xm), self->mode_, g);
+  static int rhs_cb(double t, N_Vector y, N_Vector ydot, void* ud) {
+    return inline_rhs_cb(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), ud);
+  }
+  static int root_cb(double t, N_Vector y, double* g, void* ud) {
+    inline_root_cb(t, N_VGetArrayPointer(y), g, ud);
     return 0;
   }
   static int sens_cb(int ns, double t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot, void* ud, N_Vector,
