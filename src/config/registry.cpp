@@ -174,7 +174,7 @@ const std::vector<ParamSpec>& parameter_table() {
             "probability, but adds spread), or cubic convolution (Keys, exact for quadratics; weights may be negative)"),
         integer("robustness.mfpt.projected_samples", 0, 0, 1e8,
             "mfpt: walks of a Monte Carlo that applies the chain's reduction before every step (0: none); separates the chain's reduction error from its discretisation"),
-        str("robustness.mfpt.reduction", "spectral", {"spectral", "regression"},
+        str("robustness.mfpt.reduction", "spectral", {"spectral", "regression", "image"},
             "mfpt: the state a mesh point stands for: x* + V s along the dominant eigendirections (spectral), or with the dropped modes at their linearised conditional mean given s (regression; measured: the chain's error changes sign, it does not shrink)"),
         str("robustness.mfpt.node_placement", "variance_matched", {"variance_matched", "conditional_mean"},
             "mfpt: heights of the Markov chain's terrain nodes: the equal-probability bins' conditional means scaled "

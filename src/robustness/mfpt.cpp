@@ -113,6 +113,7 @@
 // sd; cubic weights, which can be negative, let it pass 1); with the thin axis clamped they still
 // left it (0.55-0.75) and the chain did not converge (38.7, 26.4, 28.5 at 11, 21, 31 nodes per
 // axis). That chain needs coordinates that follow the curved surface, not the linearised spread.
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
@@ -278,6 +279,76 @@ struct MeshGeometry {
   }
 };
 
+using AxisWeights = std::vector<std::pair<long, double>>;  // (node index along one axis, weight)
+
+// Interpolation weights of the mesh at coordinates sv, per dimension: Keys' cubic convolution (a =
+// -1/2) or linear, linear in the edge cells. A coordinate outside the mesh sets outside; the weights
+// are then the edge cell's (clamped), or with extrapolate its linear weights continued beyond it.
+void mesh_weights(const MeshGeometry& geo, const Eigen::VectorXd& sv, bool cubic, bool extrapolate,
+                  AxisWeights (&wts)[2], bool& outside) {
+  outside = false;
+  for (int k = 0; k < geo.d; ++k) {
+    const double u = (sv[k] + geo.half[k]) / (2.0 * geo.half[k]) * (geo.n - 1);
+    if (u < 0.0 || u > geo.n - 1) outside = true;
+    const double uc = std::clamp(u, 0.0, double(geo.n - 1) - 1e-12);
+    const long i0 = static_cast<long>(std::floor(uc));
+    const double t = (extrapolate ? u : uc) - double(i0);
+    if (cubic && i0 >= 1 && i0 + 2 <= geo.n - 1) {
+      // Keys (1981) cubic convolution, a = -1/2 (Catmull-Rom): exact for quadratics
+      const double t2 = t * t, t3 = t2 * t;
+      wts[k] = {{i0 - 1, -0.5 * t3 + t2 - 0.5 * t},
+                {i0, 1.5 * t3 - 2.5 * t2 + 1.0},
+                {i0 + 1, -1.5 * t3 + 2.0 * t2 + 0.5 * t},
+                {i0 + 2, 0.5 * t3 - 0.5 * t2}};
+    } else {
+      wts[k] = {{i0, 1.0 - t}, {i0 + 1, t}};
+    }
+  }
+  if (geo.d == 1) wts[1] = {{0, 1.0}};
+}
+
+// The image reduction's table: for each terrain node q, the mesh coordinates F_q(s) = R (x(s, q) - x*)
+// of the chain's states after landing at h_q, interpolated between the mesh nodes (the stage-1
+// states). A chain state (s, q) stands for x(s, q); a true post-impact state x' after landing at h_q
+// is represented by the s' that solves F_q(s') = R (x' - x*): the stand-in whose image has x''s mesh
+// coordinates, so only the non-mesh modes' part of x' is dropped, not the mesh modes' dependence on
+// them. Nodes whose stand-in fell hold the linear model plus their neighbours' nonlinear part.
+struct ImageTable {
+  const MeshGeometry* geo = nullptr;
+  bool cubic = false;
+  std::vector<std::vector<Eigen::VectorXd>> F;  // [q][node]
+
+  Eigen::VectorXd eval(int q, const Eigen::VectorXd& s) const {
+    AxisWeights wts[2];
+    bool outside = false;
+    mesh_weights(*geo, s, cubic, true, wts, outside);
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(geo->d);
+    for (const auto& [i0, w0] : wts[0])
+      for (const auto& [i1, w1] : wts[1]) v += (w0 * w1) * F[static_cast<size_t>(q)][static_cast<size_t>(i1 * geo->n + i0)];
+    return v;
+  }
+
+  // Newton on the interpolant (finite-difference Jacobian), from s; false if it did not converge
+  bool invert(int q, const Eigen::VectorXd& t, Eigen::VectorXd& s) const {
+    double scale = 0.0;
+    for (int k = 0; k < geo->d; ++k) scale = std::max(scale, geo->half[k]);
+    for (int it = 0; it < 40; ++it) {
+      const Eigen::VectorXd g = eval(q, s) - t;
+      if (g.lpNorm<Eigen::Infinity>() <= 1e-12 * scale) return true;
+      Eigen::MatrixXd J(geo->d, geo->d);
+      for (int k = 0; k < geo->d; ++k) {
+        Eigen::VectorXd sp = s;
+        const double del = 1e-7 * 2.0 * geo->half[k] / double(geo->n - 1);
+        sp[k] += del;
+        J.col(k) = (eval(q, sp) - t - g) / del;
+      }
+      s -= J.partialPivLu().solve(g);
+      if (!s.allFinite()) return false;
+    }
+    return (eval(q, s) - t).lpNorm<Eigen::Infinity>() <= 1e-9 * scale;
+  }
+};
+
 }  // namespace
 
 MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const GaitReference* given) {
@@ -302,6 +373,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   const bool cubic = config.string("robustness.mfpt.interpolation") == "cubic";
   const bool thresholds = config.string("robustness.mfpt.fall_probability") == "thresholds";
   const std::string placement = config.string("robustness.mfpt.node_placement");
+  const bool image = config.string("robustness.mfpt.reduction") == "image";
   // the sweeps do not depend on the interpolation (only the chain built from them does): a journal of
   // the other interpolation's run is reused
   Config sweeps_config = config;
@@ -453,14 +525,17 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       from[states] = xs;
       steps = run_sweep(
           (states + 1) * Q,
-          [step_task, from, hq, Q]() -> SampleTask {
+          [step_task, from, hq, Q, g, xs]() -> SampleTask {
             auto step = step_task();
-            return [step, from, hq, Q](long i) {
+            return [step, from, hq, Q, g, xs](long i) {
               const Eigen::VectorXd& x = from[static_cast<size_t>(i / Q)];
               json rec;
               if (x.size() == 0) return json{{"fall", "no_state"}};
-              step(x, hq[static_cast<size_t>(i % Q)], rec);
-              return json{{"fall", rec.contains("fall") ? rec["fall"] : json()}};
+              if (!step(x, hq[static_cast<size_t>(i % Q)], rec)) return json{{"fall", rec["fall"]}};
+              // the end state's mesh coordinates (the image reduction's target)
+              const std::vector<double> v = rec["x"].get<std::vector<double>>();
+              const Eigen::VectorXd t = g.R * (Eigen::Map<const Eigen::VectorXd>(v.data(), long(v.size())) - xs);
+              return json{{"fall", json()}, {"t", std::vector<double>(t.data(), t.data() + t.size())}};
             };
           },
           stage_options(base, "mfpt", std::string("markov_steps_") + tag, sweeps_config, extra));
@@ -537,9 +612,9 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       const MeshGeometry gp = geo;
       pmc = run_sweep(
           projected_samples,
-          [config, cc, spec, steps_cap, gp, biped]() -> SampleTask {
+          [config, cc, spec, steps_cap, gp, biped, image]() -> SampleTask {
             std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
-            return [w, cc, spec, steps_cap, gp, biped](long i) {
+            return [w, cc, spec, steps_cap, gp, biped, image](long i) {
               SampleDisturbances sdist(spec, static_cast<std::uint64_t>(i));
               Eigen::VectorXd x = cc.ref.x, y = cc.ref.x;  // the state and its stand-in
               long k = 0;
@@ -558,6 +633,43 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
                   break;
                 }
                 x = biped ? w->mirror(sy.x_plus) : sy.x_plus;
+                if (image && k > 0) {
+                  // the stand-in whose image has the true image's mesh coordinates
+                  const Eigen::VectorXd xt = biped ? w->mirror(st.x_plus) : st.x_plus;
+                  const Eigen::VectorXd t = gp.R * (xt - cc.ref.x);
+                  Eigen::VectorXd s = gp.R * (y - cc.ref.x);
+                  auto image_of = [&](const Eigen::VectorXd& sv, Eigen::VectorXd& out) {
+                    const StepSummary q = w->step(cc.ref.x + gp.V * sv, cc.ref.side, &dk);
+                    if (q.outcome != Outcome::kWalking) return false;
+                    out = biped ? w->mirror(q.x_plus) : q.x_plus;
+                    return true;
+                  };
+                  Eigen::VectorXd img = x;
+                  bool ok = true;
+                  for (int it = 0; it < 12 && ok; ++it) {
+                    const Eigen::VectorXd res = gp.R * (img - cc.ref.x) - t;
+                    double scale = 0.0;
+                    for (int d = 0; d < gp.d; ++d) scale = std::max(scale, gp.half[d]);
+                    if (res.norm() < 1e-8 * scale) break;
+                    Eigen::MatrixXd J(gp.d, gp.d);
+                    for (int d = 0; d < gp.d; ++d) {
+                      Eigen::VectorXd sp = s, o;
+                      const double del = 1e-5 * gp.half[d];
+                      sp[d] += del;
+                      if (!image_of(sp, o)) { ok = false; break; }
+                      J.col(d) = (gp.R * (o - img)) / del;
+                    }
+                    if (!ok) break;
+                    s -= J.partialPivLu().solve(res);
+                    ok = image_of(s, img);
+                  }
+                  if (!ok) {
+                    outcome = "stand_in_no_match";
+                    ++k;
+                    break;
+                  }
+                  x = img;
+                }
                 y = cc.ref.x + gp.V * (gp.R * (x - cc.ref.x));
               }
               return json{{"sample", i}, {"steps", k}, {"fell", outcome != "walking"}, {"outcome", outcome}};
@@ -593,7 +705,61 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       // probability of a step that walks to a state outside the mesh (counted as a fall)
       Eigen::VectorXd exit_on = Eigen::VectorXd::Zero(states);
       double start_exit = 0.0;
-      long falls = 0, outside_count = 0, not_interval_nodes = 0, not_interval = 0;
+      long falls = 0, outside_count = 0, not_interval_nodes = 0, not_interval = 0, unmatched = 0, image_outside = 0;
+      ImageTable table;
+      if (image) {
+        table.geo = &geo;
+        table.cubic = cubic;
+        table.F.assign(static_cast<size_t>(Q), std::vector<Eigen::VectorXd>(static_cast<size_t>(nodes)));
+        for (int q = 0; q < Q; ++q) {
+          // nonlinear part of F_q over the linear model Ld s + bd h_q; a node whose stand-in fell takes
+          // the mean of its known neighbours' (repeated until every node has one)
+          std::vector<Eigen::VectorXd> nl(static_cast<size_t>(nodes));
+          std::vector<char> known(static_cast<size_t>(nodes), 0);
+          auto linear = [&](long node) {
+            Eigen::VectorXd sn(geo.d);
+            for (int k = 0; k < geo.d; ++k) sn[k] = geo.coordinate(k, node);
+            return Eigen::VectorXd(Ld * sn + bd * hq[static_cast<size_t>(q)]);
+          };
+          long missing = 0;
+          for (long node = 0; node < nodes; ++node) {
+            const json& rec = built.records[node * Q + q];
+            if (!rec.contains("x")) {
+              ++missing;
+              continue;
+            }
+            const std::vector<double> v = rec["x"].get<std::vector<double>>();
+            nl[node] = geo.R * (Eigen::Map<const Eigen::VectorXd>(v.data(), long(v.size())) - xs) - linear(node);
+            known[node] = 1;
+          }
+          while (missing > 0 && missing < nodes) {
+            std::vector<char> next = known;
+            for (long node = 0; node < nodes; ++node) {
+              if (known[node]) continue;
+              const long i = node % geo.n, j = geo.d == 1 ? 0 : node / geo.n;
+              Eigen::VectorXd sum = Eigen::VectorXd::Zero(geo.d);
+              int cnt = 0;
+              const long nb[4][2] = {{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}};
+              for (const auto& ij : nb) {
+                if (ij[0] < 0 || ij[0] >= geo.n || ij[1] < 0 || ij[1] >= (geo.d == 1 ? 1 : geo.n)) continue;
+                const long m = ij[1] * geo.n + ij[0];
+                if (known[m]) {
+                  sum += nl[m];
+                  ++cnt;
+                }
+              }
+              if (cnt > 0) {
+                nl[node] = sum / cnt;
+                next[node] = 1;
+                --missing;
+              }
+            }
+            known.swap(next);
+          }
+          for (long node = 0; node < nodes; ++node)
+            table.F[q][node] = linear(node) + (known[node] ? nl[node] : Eigen::VectorXd::Zero(geo.d));
+        }
+      }
       const std::vector<double>& edges = tn.edges;
       std::vector<double> nz(hq.size());
       for (size_t q = 0; q < hq.size(); ++q) nz[q] = hq[q] / sd;
@@ -608,26 +774,10 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
         }
         const Eigen::VectorXd sv = geo.R * (x - xs);
         // per mesh dimension: the nodes and weights that interpolate at the state's coordinate
-        std::vector<std::pair<long, double>> wts[2];
+        AxisWeights wts[2];
         bool outside = false;
-        for (int k = 0; k < geo.d; ++k) {
-          const double u = (sv[k] + geo.half[k]) / (2.0 * geo.half[k]) * (geo.n - 1);
-          if (u < 0.0 || u > geo.n - 1) outside = true;
-          const double uc = std::clamp(u, 0.0, double(geo.n - 1) - 1e-12);
-          const long i0 = static_cast<long>(std::floor(uc));
-          const double t = uc - double(i0);
-          if (cubic && i0 >= 1 && i0 + 2 <= geo.n - 1) {
-            // Keys (1981) cubic convolution, a = -1/2 (Catmull-Rom): exact for quadratics
-            const double t2 = t * t, t3 = t2 * t;
-            wts[k] = {{i0 - 1, -0.5 * t3 + t2 - 0.5 * t},
-                      {i0, 1.5 * t3 - 2.5 * t2 + 1.0},
-                      {i0 + 1, -1.5 * t3 + 2.0 * t2 + 0.5 * t},
-                      {i0 + 2, 0.5 * t3 - 0.5 * t2}};
-          } else {
-            wts[k] = {{i0, 1.0 - t}, {i0 + 1, t}};
-          }
-        }
-        if (geo.d == 1) wts[1] = {{0, 1.0}};
+        mesh_weights(geo, sv, cubic, false, wts, outside);
+        if (image) outside = false;  // the destinations are the image's (per terrain node, below)
         if (outside) ++outside_count;
         // per terrain bin: the probability of walking on and the node whose destination it takes
         std::vector<double> walk_p(static_cast<size_t>(Q), 0.0);
@@ -686,6 +836,25 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
           } else {
             walk_on[st] += p;
           }
+          if (image) {
+            // the stand-in whose image after landing at h_qd has the true end state's mesh coordinates
+            const std::vector<double> tv = steps.records[st * Q + qd]["t"].get<std::vector<double>>();
+            Eigen::VectorXd s_dest = sv;
+            if (!table.invert(static_cast<int>(qd), Eigen::Map<const Eigen::VectorXd>(tv.data(), long(tv.size())), s_dest))
+              ++unmatched;
+            AxisWeights wq[2];
+            bool out_q = false;
+            mesh_weights(geo, s_dest, cubic, false, wq, out_q);
+            if (out_q) {
+              (st == states ? start_exit : exit_on[st]) += p;
+              (st == states ? start_walk : walk_on[st]) -= p;
+              ++image_outside;
+              continue;
+            }
+            for (const auto& [i0, w0] : wq[0])
+              for (const auto& [i1, w1] : wq[1]) add(i1 * geo.n + i0, w0 * w1);
+            continue;
+          }
           for (const auto& [i0, w0] : wts[0])
             for (const auto& [i1, w1] : wts[1]) add(i1 * geo.n + i0, w0 * w1);
         }
@@ -694,9 +863,26 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       T.setFromTriplets(trip.begin(), trip.end());
       I.setIdentity();
       const Eigen::SparseMatrix<double> M = I - T;
-      Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(M);
-      const Eigen::VectorXd m = lu.solve(walk_on);  // expected steps walked from each state
-      const Eigen::VectorXd m_exit = lu.solve(exit_on);  // probability of ending by leaving the mesh
+      // BiCGSTAB (Jacobi-preconditioned) first: with many terrain nodes a row holds Q x 16 entries and
+      // a sparse LU's fill-in takes minutes and gigabytes (51^2 x 31 states: 40 M entries); the LU
+      // only if it does not reach its tolerance
+      Eigen::VectorXd m, m_exit;  // expected steps walked from each state; probability of leaving the mesh
+      {
+        Eigen::BiCGSTAB<Eigen::SparseMatrix<double>> it(M);
+        it.setTolerance(1e-13);
+        it.setMaxIterations(20000);
+        m = it.solve(walk_on);
+        bool ok = it.info() == Eigen::Success;
+        if (ok) {
+          m_exit = it.solve(exit_on);
+          ok = it.info() == Eigen::Success;
+        }
+        if (!ok) {
+          Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(M);
+          m = lu.solve(walk_on);
+          m_exit = lu.solve(exit_on);
+        }
+      }
       double m_start = start_walk, exit_start = start_exit;
       for (const auto& [col, wgt] : start_to) {
         m_start += wgt * m[col];
@@ -709,6 +895,10 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       entry["markov_states"] = states;
       entry["markov_fall_transitions"] = falls;
       entry["markov_states_outside_mesh"] = outside_count;
+      if (image) {
+        entry["markov_image_outside_mesh"] = image_outside;
+        entry["markov_image_unmatched"] = unmatched;  // inversions that did not converge (kept where they ended)
+      }
       entry["fall_probability"] = thresholds ? "thresholds" : "nodes";
       if (thresholds) {
         // how far the survived set is from one interval of landing heights
