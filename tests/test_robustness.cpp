@@ -451,22 +451,22 @@ TEST(Measures, BasinSliceContainsTheCycleAndLosesFarCorners) {
   EXPECT_GT(fell, 0);
 }
 
-// Byl & Tedrake's metastability, two ways. The chain's discretisation error at this mesh is a few
-// steps (src/robustness/mfpt.cpp lists its convergence); the test asks for the Monte Carlo interval.
+// Byl & Tedrake's metastability, two ways, at the chain's defaults (image reduction, cubic weights,
+// 51 mesh nodes per axis, 21 terrain nodes): on the simplest walker the chain (27.45 steps) is inside
+// the interval of 4000 walks (26.93 [26.25, 27.61]); src/robustness/mfpt.cpp lists its convergence
+// (mesh-converged at 31 nodes; the terrain nodes' error falls as 1/Q) and the compass gait's figures.
 TEST(Measures, MeanFirstPassageTimeMarkovChainAgreesWithMonteCarlo) {
   Config c = data("simplest_walker.yaml");
   c.set_value("disturbance.terrain.height_sd", 3e-4);
-  c.set_value("robustness.mfpt.samples", 400.0);
+  c.set_value("robustness.mfpt.samples", 4000.0);
   c.set_value("robustness.mfpt.max_steps", 5000.0);
   c.set_value("robustness.mfpt.mesh_dims", 2.0);
-  c.set_value("robustness.mfpt.mesh", 27.0);
-  c.set_value("robustness.mfpt.terrain_nodes", 11.0);
-  c.set_value("robustness.mfpt.mesh_sigmas", 8.0);
   const MeasureResult r = run_measure("mfpt", c, threads(2));
   const json& e = r.summary["results"][0];
   const double mc = e["monte_carlo"].get<double>(), markov = e["markov"].get<double>();
   EXPECT_GT(mc, 10.0);
   EXPECT_LT(mc, 200.0);
+  EXPECT_EQ(e["mc_censored"].get<long>(), 0) << e.dump();
   EXPECT_TRUE(e["markov_within_ci"].get<bool>()) << e.dump();
   EXPECT_GE(markov, e["ci"][0].get<double>());
   EXPECT_LE(markov, e["ci"][1].get<double>());
@@ -576,6 +576,7 @@ TEST(Measures, MfptInterpolationReusesTheSweeps) {
   const std::string dir = temp_dir("mfpt_interp");
   SweepOptions o = threads(2);
   o.journal = dir + "/mfpt";
+  c.set_value("robustness.mfpt.interpolation", std::string("linear"));
   const MeasureResult linear = run_measure("mfpt", c, o);
   c.set_value("robustness.mfpt.interpolation", std::string("cubic"));
   const MeasureResult cubic = run_measure("mfpt", c, o);

@@ -163,19 +163,19 @@ const std::vector<ParamSpec>& parameter_table() {
         num("robustness.mfpt.confidence", "-", 0.95, 0.5, 0.9999, "mfpt: confidence level of the Monte Carlo interval"),
         integer("robustness.mfpt.mesh_dims", 0, 0, 2,
                 "mfpt: Markov mesh dimension: 1 (real dominant multiplier), 2 (complex pair); 0: the one that fits"),
-        integer("robustness.mfpt.mesh", 31, 3, 2001, "mfpt: Markov mesh points per dimension (odd: one on the cycle)"),
+        integer("robustness.mfpt.mesh", 51, 3, 2001, "mfpt: Markov mesh points per dimension (odd: one on the cycle)"),
         num("robustness.mfpt.mesh_sigmas", "-", 8.0, 0.5, 100,
             "mfpt: mesh half-width in standard deviations of the linearised stationary spread (outside: a fall)"),
-        integer("robustness.mfpt.terrain_nodes", 11, 2, 1001,
+        integer("robustness.mfpt.terrain_nodes", 21, 2, 1001,
             "mfpt: equal-probability bins (represented as robustness.mfpt.node_placement says) that discretise "
-            "the terrain in the Markov chain"),
-        str("robustness.mfpt.interpolation", "linear", {"linear", "cubic"},
+            "the terrain in the Markov chain (its error falls as 1/Q: about 30/Q steps on both walkers measured)"),
+        str("robustness.mfpt.interpolation", "cubic", {"linear", "cubic"},
             "mfpt: how the Markov chain spreads a step's end state over the mesh: (bi)linear weights (a "
             "probability, but adds spread), or cubic convolution (Keys, exact for quadratics; weights may be negative)"),
         integer("robustness.mfpt.projected_samples", 0, 0, 1e8,
             "mfpt: walks of a Monte Carlo that applies the chain's reduction before every step (0: none); separates the chain's reduction error from its discretisation"),
-        str("robustness.mfpt.reduction", "spectral", {"spectral", "regression", "image"},
-            "mfpt: the state a mesh point stands for: x* + V s along the dominant eigendirections (spectral), or with the dropped modes at their linearised conditional mean given s (regression; measured: the chain's error changes sign, it does not shrink)"),
+        str("robustness.mfpt.reduction", "image", {"image", "spectral", "regression"},
+            "mfpt: which chain state a step's end state goes to: the one whose stand-in's image has the end state's mesh coordinates (image; the spectral one where no stand-in in the mesh has), the projection of the state the step started from (spectral: compass gait 8% low), or that with the dropped modes at their linearised conditional mean (regression: the error changes sign)"),
         str("robustness.mfpt.node_placement", "variance_matched", {"variance_matched", "conditional_mean"},
             "mfpt: heights of the Markov chain's terrain nodes: the equal-probability bins' conditional means scaled "
             "so their variance is the terrain's, or the conditional means themselves (they lose the within-bin "

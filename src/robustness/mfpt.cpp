@@ -617,7 +617,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
             return [w, cc, spec, steps_cap, gp, biped, image](long i) {
               SampleDisturbances sdist(spec, static_cast<std::uint64_t>(i));
               Eigen::VectorXd x = cc.ref.x, y = cc.ref.x;  // the state and its stand-in
-              long k = 0;
+              long k = 0, fallbacks = 0;
               std::string outcome = "walking";
               for (; k < steps_cap; ++k) {
                 const StepDisturbance& dk = sdist.step(k);
@@ -627,14 +627,10 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
                   break;
                 }
                 const StepSummary sy = k > 0 ? w->step(y, cc.ref.side, &dk) : st;  // from the cycle: y = x
-                if (sy.outcome != Outcome::kWalking) {  // step k walked into a chain state that does not exist
-                  outcome = std::string("stand_in_") + outcome_name(sy.outcome);
-                  ++k;
-                  break;
-                }
-                x = biped ? w->mirror(sy.x_plus) : sy.x_plus;
-                if (image && k > 0) {
-                  // the stand-in whose image has the true image's mesh coordinates
+                const bool sy_walked = sy.outcome == Outcome::kWalking;
+                bool matched = false;
+                if (image && k > 0 && sy_walked) {
+                  // the stand-in whose image has the true image's mesh coordinates (Newton from y)
                   const Eigen::VectorXd xt = biped ? w->mirror(st.x_plus) : st.x_plus;
                   const Eigen::VectorXd t = gp.R * (xt - cc.ref.x);
                   Eigen::VectorXd s = gp.R * (y - cc.ref.x);
@@ -644,35 +640,43 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
                     out = biped ? w->mirror(q.x_plus) : q.x_plus;
                     return true;
                   };
-                  Eigen::VectorXd img = x;
+                  Eigen::VectorXd img = biped ? w->mirror(sy.x_plus) : sy.x_plus;
+                  double scale = 0.0;
+                  for (int d = 0; d < gp.d; ++d) scale = std::max(scale, gp.half[d]);
                   bool ok = true;
-                  for (int it = 0; it < 12 && ok; ++it) {
+                  for (int it = 0; it < 20 && ok; ++it) {
                     const Eigen::VectorXd res = gp.R * (img - cc.ref.x) - t;
-                    double scale = 0.0;
-                    for (int d = 0; d < gp.d; ++d) scale = std::max(scale, gp.half[d]);
-                    if (res.norm() < 1e-8 * scale) break;
+                    if (res.norm() < 1e-8 * scale) {
+                      matched = true;
+                      break;
+                    }
                     Eigen::MatrixXd J(gp.d, gp.d);
-                    for (int d = 0; d < gp.d; ++d) {
+                    for (int d = 0; d < gp.d && ok; ++d) {
                       Eigen::VectorXd sp = s, o;
                       const double del = 1e-5 * gp.half[d];
                       sp[d] += del;
-                      if (!image_of(sp, o)) { ok = false; break; }
-                      J.col(d) = (gp.R * (o - img)) / del;
+                      ok = image_of(sp, o);
+                      if (ok) J.col(d) = (gp.R * (o - img)) / del;
                     }
                     if (!ok) break;
                     s -= J.partialPivLu().solve(res);
                     ok = image_of(s, img);
                   }
-                  if (!ok) {
-                    outcome = "stand_in_no_match";
+                  if (matched) x = img;
+                  else ++fallbacks;  // no such stand-in: the spectral one, as the chain does
+                }
+                if (!matched) {
+                  if (!sy_walked) {  // step k walked into a chain state that does not exist
+                    outcome = std::string("stand_in_") + outcome_name(sy.outcome);
                     ++k;
                     break;
                   }
-                  x = img;
+                  x = biped ? w->mirror(sy.x_plus) : sy.x_plus;
                 }
                 y = cc.ref.x + gp.V * (gp.R * (x - cc.ref.x));
               }
-              return json{{"sample", i}, {"steps", k}, {"fell", outcome != "walking"}, {"outcome", outcome}};
+              return json{{"sample", i}, {"steps", k}, {"fell", outcome != "walking"}, {"outcome", outcome},
+                          {"image_fallbacks", fallbacks}};
             };
           },
           stage_options(base, "mfpt", std::string("projected_mc_") + tag, config,
@@ -683,16 +687,18 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
     r.resumed += built.resumed + steps.resumed + cuts.resumed + mc.resumed + pmc.resumed;
     json entry = {{"roughness", sd}};
     if (projected_samples > 0 && pmc.complete) {
-      long F = 0, C = 0;
+      long F = 0, C = 0, fb = 0;
       std::map<std::string, long> how;
       for (const json& rec : pmc.records) {
         F += rec["fell"].get<bool>();
         C += rec["steps"].get<long>();
+        fb += rec["image_fallbacks"].get<long>();
         ++how[rec["outcome"].get<std::string>()];
       }
       entry["projected_mc"] = F > 0 ? json(double(C) / double(F)) : json();
       entry["projected_mc_samples"] = projected_samples;
       entry["projected_mc_outcomes"] = how;
+      if (image) entry["projected_mc_image_fallback_steps"] = fb;  // steps whose image stand-in was not found
     }
     if (markov_complete) {
       // State (node, qp) stands for x(node, qp); a step from it with terrain node q walks (stage 2)
@@ -705,7 +711,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       // probability of a step that walks to a state outside the mesh (counted as a fall)
       Eigen::VectorXd exit_on = Eigen::VectorXd::Zero(states);
       double start_exit = 0.0;
-      long falls = 0, outside_count = 0, not_interval_nodes = 0, not_interval = 0, unmatched = 0, image_outside = 0;
+      long falls = 0, outside_count = 0, not_interval_nodes = 0, not_interval = 0, unmatched = 0, image_outside = 0, image_fallback = 0;
       ImageTable table;
       if (image) {
         table.geo = &geo;
@@ -840,14 +846,21 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
             // the stand-in whose image after landing at h_qd has the true end state's mesh coordinates
             const std::vector<double> tv = steps.records[st * Q + qd]["t"].get<std::vector<double>>();
             Eigen::VectorXd s_dest = sv;
-            if (!table.invert(static_cast<int>(qd), Eigen::Map<const Eigen::VectorXd>(tv.data(), long(tv.size())), s_dest))
-              ++unmatched;
+            const bool matched = table.invert(static_cast<int>(qd), Eigen::Map<const Eigen::VectorXd>(tv.data(), long(tv.size())), s_dest);
+            if (!matched) ++unmatched;
             AxisWeights wq[2];
             bool out_q = false;
             mesh_weights(geo, s_dest, cubic, false, wq, out_q);
+            if (out_q || !matched) {
+              // no stand-in in the mesh has this image: the spectral one (the projection of the state
+              // the step started from), as the projected Monte Carlo does
+              ++image_fallback;
+              s_dest = sv;
+              mesh_weights(geo, s_dest, cubic, false, wq, out_q);
+            }
             if (out_q) {
+              // the step walked, to a state the chain cannot hold: it ends there (counted as a fall)
               (st == states ? start_exit : exit_on[st]) += p;
-              (st == states ? start_walk : walk_on[st]) -= p;
               ++image_outside;
               continue;
             }
@@ -897,6 +910,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       entry["markov_states_outside_mesh"] = outside_count;
       if (image) {
         entry["markov_image_outside_mesh"] = image_outside;
+        entry["markov_image_fallback"] = image_fallback;
         entry["markov_image_unmatched"] = unmatched;  // inversions that did not converge (kept where they ended)
       }
       entry["fall_probability"] = thresholds ? "thresholds" : "nodes";
