@@ -527,9 +527,8 @@ TEST(Measures, MfptMeshExitProbability) {
 // The projected Monte Carlo walks the chain's reduction with the exact map: a walk of one step
 // applies no projection, so it is the Monte Carlo itself; every walk ends with a labelled outcome
 // (stand_in_*: the chain's stand-in state fell where the true state walked). On the simplest
-// walker the reduction is not the chain's error: the projected walks agree with the Monte Carlo
-// (measured with 4000 walks: 26.90 against 26.93 [26.25, 27.61]; the chain's 28.88 there is its
-// terrain-node discretisation, see src/robustness/mfpt.cpp).
+// walker the projected walks agree with the Monte Carlo (the image reduction, measured with 4000
+// walks: 26.77 against 26.93 [26.25, 27.61]; see src/robustness/mfpt.cpp).
 TEST(Measures, MfptProjectedMonteCarlo) {
   Config c = data("compass_gait.yaml");
   c.set_value("disturbance.terrain.height_sd", 0.004);
@@ -559,7 +558,7 @@ TEST(Measures, MfptProjectedMonteCarlo) {
     if (how.rfind("stand_in_", 0) == 0) stand_in += n.get<long>();
   }
   EXPECT_EQ(total, 400);
-  EXPECT_GT(stand_in, 0);  // the stand-ins do fall: a fifth of the walks end so (measured 0.198)
+  EXPECT_GT(stand_in, 0);  // the stand-ins do fall: a fifth of the walks end so (measured 0.19)
   const double projected = e["projected_mc"].get<double>();
   EXPECT_GE(projected, e["ci"][0].get<double>()) << e.dump();
   EXPECT_LE(projected, e["ci"][1].get<double>()) << e.dump();

@@ -14,12 +14,51 @@
 //   state (s, qp), s a node of a mesh of d = 1 or 2 coordinates along the dominant eigendirection(s)
 //   of dP/dx at the cycle (a complex pair: real and imaginary parts), qp one of Q terrain nodes,
 //   stands for x(s, qp) = P(x* + V s, h_qp), a true post-impact state (stage 1 simulates it);
-//   a step from it with terrain node q (probability 1/Q) falls or walks (stage 2 simulates it), and
-//   walks to the state (s', q) with s' = R (x(s, qp) - x*) (R: the spectral projection onto the
-//   mesh modes), spread over the neighbouring mesh nodes by (bi)linear weights; outside the mesh
-//   counts as a fall, plus an absorbing fall state. The walk starts on the cycle, x*.
-// The expected steps before absorption m solve (I - T) m = T 1. The mesh spans +- mesh_sigmas
-// standard deviations of the linearised stationary spread (x_{k+1} - x* = A (x_k - x*) + b h_k).
+//   a step from it with terrain node q (probability p_q) falls or walks to x' = P(x(s, qp), h_q)
+//   (stage 2 simulates it and keeps x''s mesh coordinates t' = R (x' - x*), R the spectral
+//   projection onto the mesh modes), and the chain goes to the state (s', q) spread over the
+//   neighbouring mesh nodes by (bi)linear or cubic weights; outside the mesh the walk ends (counted
+//   as a fall after the step it walked), plus an absorbing fall state. The walk starts on the cycle.
+// Which s' represents x' (robustness.mfpt.reduction):
+//   image (the default): the s' whose state has x''s mesh coordinates, F_q(s') = t' with
+//     F_q(s) = R (x(s, q) - x*) interpolated over the stage-1 states (Newton on the interpolant).
+//     x' and x(s', q) then differ only in the modes off the mesh; the mesh modes' own nonlinear
+//     dependence on those is not dropped. Where no s' in the mesh solves it (x' beyond what any
+//     stand-in in the mesh reaches, or the inversion fails), the spectral s'.
+//   spectral: s' = R (x(s, qp) - x*), the projection of the state the step started from: exact to
+//     first order, but the step's dependence on the dropped part of x(s, qp) is lost at second
+//     order, and on the compass gait that costs 9% (measured below).
+//   regression: spectral with V replaced by the regression of the state on s (tried, not the fix).
+// The expected steps before absorption m solve (I - T) m = T 1 (BiCGSTAB, a sparse LU if it fails).
+// The mesh spans +- mesh_sigmas standard deviations of the linearised stationary spread
+// (x_{k+1} - x* = A (x_k - x*) + b h_k).
+//
+// Measured with the image reduction (the defaults: cubic, 51 nodes per axis, Q = 21, nodes):
+//   compass gait, height sd 2.5 mm: Monte Carlo 42.09 [41.27, 42.92] (8000 walks), 41.90
+//   [41.50, 42.30] (32000); projected Monte Carlo (below) 43.11 (8000). Chain:
+//     mesh nodes (Q = 21)   31 41.57   51 43.76   71 44.10
+//     terrain nodes (51)    11 45.11   21 43.76   31 43.26   (1/Q fit: 42.27 + 31.2 / Q, 0.02 off at 31)
+//   simplest walker, height sd 3e-4: Monte Carlo 26.93 [26.25, 27.61] (4000), [26.59, 27.27]
+//   (16000); projected 26.77 (4000). Chain:
+//     mesh nodes (Q = 21)   31 27.58   51 27.45   71 27.48
+//     terrain nodes (51)    11 28.75   21 27.45   31 27.08   (1/Q fit: 26.02 + 30.0 / Q, 0.1 off at 31)
+//   So the chain converges in the mesh by 51 nodes (simplest walker by 31) and its terrain-node
+//   error falls as 1/Q, about 30/Q steps on both walkers. At the defaults the chain is inside the
+//   4000-walk interval on the simplest walker (+1.9%) and 4% above the Monte Carlo on the compass
+//   gait (outside its 8000-walk interval). Its limits in Q, 42.3 and 26.0, are +1% and -3%: on the
+//   compass gait the projected Monte Carlo, +2.4% at 8000 walks, says that what is left is the
+//   reduction (the dropped third multiplier, 0.13, presumably); on the simplest walker the chain's
+//   limit lies 3% under its own projected Monte Carlo, which is not explained. The spectral
+//   reduction on the same compass gait: chain 38.6, projected 38.2 (below).
+//   Tried and not kept for the terrain nodes: Gauss-Hermite nodes and weights (51 nodes: 40.1, 44.5,
+//   42.0 at Q = 11, 15, 21 with the mesh moving it by 6 steps between 31 and 51: the outer nodes at
+//   5-6 sd make states the mesh does not resolve) and bins of equal width in the height (42.4, 43.2
+//   at Q = 11, 21). A chain indexed by its states' own mesh coordinates (stand-ins solved with the
+//   exact map at every node) failed: the solves from the linear guess do not converge for most
+//   nodes off h = 0 (the map is strongly nonlinear 3-4 sd out), and the chain gave 24-30 steps.
+//
+// The figures below up to "Where the error is" were measured with the spectral reduction and the
+// former defaults (linear weights, 31 nodes, Q = 11), and a step leaving the mesh not counted.
 // Terrain nodes (robustness.mfpt.node_placement): Q equal-probability bins, each represented by a
 // height: its conditional mean (conditional_mean), or those means scaled so that their variance is
 // sd^2 (variance_matched, the default). The conditional means lose the within-bin variance (3.6% of
@@ -73,8 +112,8 @@
 // post-impact state projected onto the mesh plane before each step (the fall test from the true
 // state, as the chain does) give 40.53 mean steps against 42.79 unprojected, i.e. ~5% of the ~9%; the
 // rest is the chain's discretisation of the dynamics (mesh and terrain nodes). Neither the node
-// placement nor the thresholds touch the reduction; a mesh over the third mode would.
-// Linear stays the default interpolation.
+// placement nor the thresholds touch the reduction; a mesh over the third mode would. (Linear was
+// then kept as the default interpolation; with the image reduction cubic is.)
 // Mesh exits (markov_exit_probability, printed): the probability that a walk of the chain from the
 // cycle ends by walking to a state outside the mesh, which it counts as a fall (a second solve with
 // the same factorisation). Measured: simplest walker as above (cubic, 27 nodes, Q = 11) 0.345 at
@@ -100,9 +139,9 @@
 //     multiplier 0.13): 38.98 at 51 nodes (memory 1: 38.57), 41.27 at 31 (40.64), not kept.
 // Nor are the stand-ins' falls the error: a projected Monte Carlo that goes on from the true state
 // where a stand-in falls gives 38.45 (8000 walks; a local experiment, not kept): those walks would
-// have fallen soon. Which part of the reduction costs the compass gait's 9% is not established; a
-// stand-in on the flat-ground post-impact manifold rather than its tangent plane, or the empirical
-// conditional mean of visited states, are untried.
+// have fallen soon. The part of the reduction that costs the compass gait's 9% is the step's
+// second-order dependence on the dropped part of the state it starts from: the image reduction
+// (top), which keeps it, moves the projected Monte Carlo from 38.2 to 43.1.
 // Tried and not kept (branch mfpt-section-experiment): a chain on the legs-pass section (a section
 // the landing height does not move, 3-D for both walkers, no terrain memory, no mode dropped). Its
 // mesh has one axis two orders thinner than the others at 8 sd (simplest walker 3.4e-4 against
@@ -600,12 +639,13 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
         stage_options(base, "mfpt", std::string("mc_") + tag, sweeps_config, {{"roughness", sd}, {"max_steps", steps_cap}}));
     // Projected Monte Carlo (robustness.mfpt.projected_samples walks, the same random streams as the
     // first ones of the Monte Carlo): the chain without its discretisation. As in the chain, the
-    // walk's state x_k = P(y_{k-1}, h_{k-1}) is a true post-impact state from the stand-in
-    // y_{k-1} = x* + V R (x_{k-1} - x*) of its predecessor; step k falls or not from x_k, and walks
-    // on from y_k (two steps per step, the exact map and terrain). Chain - projected is the chain's
-    // discretisation (mesh, terrain nodes), projected - Monte Carlo its reduction; a walk whose
-    // stand-in falls where its true state walked ends as stand_in_<fall> (the chain's absorbing
-    // "no such state").
+    // walk's state x_k = P(y_{k-1}, h_{k-1}) is a true post-impact state from a stand-in y_{k-1} on
+    // the mesh plane; step k falls or not from x_k. Spectral: y_k = x* + V R (x_k - x*). Image: the
+    // stand-in whose image with h_k has the mesh coordinates of P(x_k, h_k) (Newton with the exact
+    // map from the spectral one; not found: the spectral one, counted in image_fallbacks). Chain -
+    // projected is the chain's discretisation (mesh, terrain nodes), projected - Monte Carlo its
+    // reduction; a walk whose stand-in falls where its true state walked ends as stand_in_<fall>
+    // (the chain's absorbing "no such state").
     const long projected_samples = config.integer("robustness.mfpt.projected_samples");
     SweepResult pmc;
     if (projected_samples > 0) {
