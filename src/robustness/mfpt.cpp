@@ -43,13 +43,15 @@
 //     mesh nodes (Q = 21)   31 27.58   51 27.45   71 27.48
 //     terrain nodes (51)    11 28.75   21 27.45   31 27.08   (1/Q fit: 26.02 + 30.0 / Q, 0.1 off at 31)
 //   So the chain converges in the mesh by 51 nodes (simplest walker by 31) and its terrain-node
-//   error falls as 1/Q, about 30/Q steps on both walkers. At the defaults the chain is inside the
+//   error falls as about 30/Q steps on both walkers. At the defaults the chain is inside the
 //   4000-walk interval on the simplest walker (+1.9%) and 4% above the Monte Carlo on the compass
-//   gait (outside its 8000-walk interval). Its limits in Q, 42.3 and 26.0, are +1% and -3%: on the
-//   compass gait the projected Monte Carlo, +2.4% at 8000 walks, says that what is left is the
-//   reduction (the dropped third multiplier, 0.13, presumably); on the simplest walker the chain's
-//   limit lies 3% under its own projected Monte Carlo, which is not explained. The spectral
-//   reduction on the same compass gait: chain 38.6, projected 38.2 (below).
+//   gait (outside its 8000-walk interval). Its limits in Q: 42.3 and 26.0 by the 1/Q fits, 42.2
+//   and 26.5 with a 1/Q^2 term through the three points, i.e. within about +1% and -2 to -3% of
+//   the Monte Carlo. On the compass gait the projected Monte Carlo (+2.4% at 8000 walks, 1.2
+//   standard errors) puts what is left in the reduction (the dropped third multiplier, 0.13,
+//   presumably). Splitting the outer bins (Q = 25: the 21 bins with each outer one cut in three)
+//   leaves the chain where Q = 21 has it (43.74, 27.50): the 1/Q error is the inner bins', not the
+//   tails'. The spectral reduction on the same compass gait: chain 38.6, projected 38.2 (below).
 //   Tried and not kept for the terrain nodes: Gauss-Hermite nodes and weights (51 nodes: 40.1, 44.5,
 //   42.0 at Q = 11, 15, 21 with the mesh moving it by 6 steps between 31 and 51: the outer nodes at
 //   5-6 sd make states the mesh does not resolve) and bins of equal width in the height (42.4, 43.2
