@@ -51,7 +51,11 @@
 //   standard errors) puts what is left in the reduction (the dropped third multiplier, 0.13,
 //   presumably). Splitting the outer bins (Q = 25: the 21 bins with each outer one cut in three)
 //   leaves the chain where Q = 21 has it (43.74, 27.50): the 1/Q error is the inner bins', not the
-//   tails'. The spectral reduction on the same compass gait: chain 38.6, projected 38.2 (below).
+//   tails'. Nor is it the mesh's edge: clamping destinations outside the mesh to its edge instead
+//   of ending the walk there (exit probability 0.01 instead of 0.2-0.5) gives 45.91 / 44.44 and
+//   27.51 / 26.14 at Q = 11 / 21, the same 1.4 steps between them. The spectral reduction barely
+//   moves with Q (38.60 / 38.64), so the 1/Q error comes with the image rule, by a mechanism not
+//   found. The spectral reduction on the same compass gait: chain 38.6, projected 38.2 (below).
 //   Tried and not kept for the terrain nodes: Gauss-Hermite nodes and weights (51 nodes: 40.1, 44.5,
 //   42.0 at Q = 11, 15, 21 with the mesh moving it by 6 steps between 31 and 51: the outer nodes at
 //   5-6 sd make states the mesh does not resolve) and bins of equal width in the height (42.4, 43.2
@@ -953,7 +957,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       if (image) {
         entry["markov_image_outside_mesh"] = image_outside;
         entry["markov_image_fallback"] = image_fallback;
-        entry["markov_image_unmatched"] = unmatched;  // inversions that did not converge (kept where they ended)
+        entry["markov_image_unmatched"] = unmatched;  // inversions that did not converge (these take the spectral destination)
       }
       entry["fall_probability"] = thresholds ? "thresholds" : "nodes";
       if (thresholds) {
