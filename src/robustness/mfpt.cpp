@@ -53,7 +53,9 @@
 //   leaves the chain where Q = 21 has it (43.74, 27.50): the 1/Q error is the inner bins', not the
 //   tails'. Nor is it the mesh's edge: clamping destinations outside the mesh to its edge instead
 //   of ending the walk there (exit probability 0.01 instead of 0.2-0.5) gives 45.91 / 44.44 and
-//   27.51 / 26.14 at Q = 11 / 21, the same 1.4 steps between them. The spectral reduction barely
+//   27.51 / 26.14 at Q = 11 / 21, the same 1.4 steps between them; nor the switch to the spectral
+//   destination (none at all, unconverged inversions kept as they end, clamped: 46.04 / 44.54, a
+//   destination continuous in the landing height). The spectral reduction barely
 //   moves with Q (38.60 / 38.64), so the 1/Q error comes with the image rule, by a mechanism not
 //   found. The spectral reduction on the same compass gait: chain 38.6, projected 38.2 (below).
 //   Tried and not kept for the terrain nodes: Gauss-Hermite nodes and weights (51 nodes: 40.1, 44.5,
