@@ -39,7 +39,7 @@
 //     mesh nodes (Q = 21)   31 41.57   51 43.76   71 44.10
 //     terrain nodes (51)    11 45.11   21 43.76   31 43.26   (1/Q fit: 42.27 + 31.2 / Q, 0.02 off at 31)
 //   simplest walker, height sd 3e-4: Monte Carlo 26.93 [26.25, 27.61] (4000), [26.59, 27.27]
-//   (16000); projected 26.77 (4000). Chain:
+//   (16000); projected 26.77 (4000 walks), 26.79 (16000: inside the interval). Chain:
 //     mesh nodes (Q = 21)   31 27.58   51 27.45   71 27.48
 //     terrain nodes (51)    11 28.75   21 27.45   31 27.08   (1/Q fit: 26.02 + 30.0 / Q, 0.1 off at 31)
 //   So the chain converges in the mesh by 51 nodes (simplest walker by 31) and its terrain-node
