@@ -55,7 +55,12 @@
 //   of ending the walk there (exit probability 0.01 instead of 0.2-0.5) gives 45.91 / 44.44 and
 //   27.51 / 26.14 at Q = 11 / 21, the same 1.4 steps between them; nor the switch to the spectral
 //   destination (none at all, unconverged inversions kept as they end, clamped: 46.04 / 44.54, a
-//   destination continuous in the landing height). The spectral reduction barely
+//   destination continuous in the landing height). A local experiment (not kept) drew the Monte
+//   Carlo's heights from the chain's 11 terrain nodes instead (each draw replaced by its bin's
+//   node): the exact walks move by under a step (42.84 [42.26, 43.42] at Q = 11, 41.54 [40.97,
+//   42.10] at 21, 16000 walks, against 41.90), but the projected ones with the image reduction go
+//   from 43.11 to 44.62 (8000), where the chain is at Q = 11: the image rule amplifies the terrain
+//   nodes' error. The spectral reduction barely
 //   moves with Q (38.60 / 38.64), so the 1/Q error comes with the image rule, by a mechanism not
 //   found. The spectral reduction on the same compass gait: chain 38.6, projected 38.2 (below).
 //   Tried and not kept for the terrain nodes: Gauss-Hermite nodes and weights (51 nodes: 40.1, 44.5,
