@@ -60,10 +60,11 @@
 //   node): the exact walks move by under a step (42.84 [42.26, 43.42] at Q = 11, 41.54 [40.97,
 //   42.10] at 21, 16000 walks, against 41.90), but the projected ones with the image reduction go
 //   from 43.11 to 44.62 (8000), where the chain is at Q = 11: the image rule amplifies the terrain
-//   nodes' error. The spectral reduction barely
-//   moves with Q (38.60 / 38.64), so the 1/Q error comes with the image rule, by a mechanism not
-//   found. The spectral reduction on the same compass gait: chain 38.6, projected 38.2 (below).
-//   Tried and not kept for the terrain nodes: Gauss-Hermite nodes and weights (51 nodes: 40.1, 44.5,
+//   nodes' error. The spectral reduction barely moves with Q (38.60 / 38.64); why the image rule
+//   is sensitive to the terrain nodes is not found. The spectral reduction on the same compass
+//   gait: chain 38.6, projected 38.2 (below).
+//   Tried and not kept for the terrain nodes (measured before the spectral fallback and the
+//   counting of steps that leave the mesh): Gauss-Hermite nodes and weights (51 nodes: 40.1, 44.5,
 //   42.0 at Q = 11, 15, 21 with the mesh moving it by 6 steps between 31 and 51: the outer nodes at
 //   5-6 sd make states the mesh does not resolve) and bins of equal width in the height (42.4, 43.2
 //   at Q = 11, 21). A chain indexed by its states' own mesh coordinates (stand-ins solved with the
