@@ -57,11 +57,12 @@
 //   destination (none at all, unconverged inversions kept as they end, clamped: 46.04 / 44.54, a
 //   destination continuous in the landing height). A local experiment (not kept) drew the Monte
 //   Carlo's heights from the chain's 11 terrain nodes instead (each draw replaced by its bin's
-//   node): the exact walks move by under a step (42.84 [42.26, 43.42] at Q = 11, 41.54 [40.97,
-//   42.10] at 21, 16000 walks, against 41.90), but the projected ones with the image reduction go
-//   from 43.11 to 44.62 (8000), where the chain is at Q = 11: the image rule amplifies the terrain
-//   nodes' error. The spectral reduction barely moves with Q (38.60 / 38.64); why the image rule
-//   is sensitive to the terrain nodes is not found. The spectral reduction on the same compass
+//   node): the exact walks move by +0.9 +- 0.7 steps at Q = 11 (42.84 [42.26, 43.42], 16000 walks,
+//   against 41.90 [41.50, 42.30]) and -0.4 +- 0.7 at 21 (41.54), the image-projected ones by
+//   +1.5 +- 1.2 at Q = 11 (43.11 -> 44.62, 8000 walks; the chain there: 45.11). So part of the
+//   chain's terrain-node error is the walker's own (it lives longer on an 11-valued terrain); how
+//   much more the reduction adds is not resolved at these sample sizes (+-2%). The spectral
+//   reduction barely moves with Q (38.60 / 38.64). The spectral reduction on the same compass
 //   gait: chain 38.6, projected 38.2 (below).
 //   Tried and not kept for the terrain nodes (measured before the spectral fallback and the
 //   counting of steps that leave the mesh): Gauss-Hermite nodes and weights (51 nodes: 40.1, 44.5,
