@@ -74,6 +74,13 @@ void print_text(const MeasureResult& r) {
       if (e.contains("markov_exit_probability"))
         std::printf("  the chain's walks leave its mesh (counted as falls) with probability %.3g\n",
                     e["markov_exit_probability"].get<double>());
+      if (e.contains("markov_stand_in_end_probability")) {
+        const double p = e["markov_stand_in_end_probability"].get<double>();
+        std::printf("  the chain's walks end where its stand-in state (on the mesh plane) falls with probability %.3g\n", p);
+        if (p > 0.5)
+          std::printf("  warning: most of the chain's walks end at its stand-ins' falls, not the walker's: the mesh plane "
+                      "does not represent this gait's states at this roughness; take the Monte Carlo figure\n");
+      }
       if (e.contains("projected_mc") && !e["projected_mc"].is_null()) {
         long stand_in = 0;
         for (const auto& [how, count] : e["projected_mc_outcomes"].items())

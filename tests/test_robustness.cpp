@@ -470,6 +470,26 @@ TEST(Measures, MeanFirstPassageTimeMarkovChainAgreesWithMonteCarlo) {
   EXPECT_TRUE(e["markov_within_ci"].get<bool>()) << e.dump();
   EXPECT_GE(markov, e["ci"][0].get<double>());
   EXPECT_LE(markov, e["ci"][1].get<double>());
+  // its walks end at the walker's falls, not at its stand-ins' (measured 0.018)
+  EXPECT_LT(e["markov_stand_in_end_probability"].get<double>(), 0.1) << e.dump();
+}
+
+// Where the chain cannot represent a gait it says so: on the paper's controlled 3D gait at 1 cm
+// roughness the stand-ins on the mesh plane fall 2-4 standard deviations out where the true states
+// walk on, and most of the chain's walks end there (0.74 at the defaults: chain 11.5 steps against
+// the Monte Carlo's 586), which the summary reports (and the command prints as a warning).
+TEST(Measures, MfptChainReportsWhereItsStandInsFall) {
+  Config c = data("controlled_spline.yaml");
+  c.set_value("disturbance.terrain.height_sd", 0.01);
+  c.set_value("robustness.mfpt.mesh", 15.0);
+  c.set_value("robustness.mfpt.terrain_nodes", 5.0);
+  c.set_value("robustness.mfpt.samples", 20.0);
+  c.set_value("robustness.mfpt.max_steps", 200.0);
+  const json e = run_measure("mfpt", c, threads(2)).summary["results"][0];
+  const double p = e["markov_stand_in_end_probability"].get<double>();
+  EXPECT_GT(p, 0.5) << e.dump();
+  EXPECT_LE(p, 1.0 + 1e-9);
+  EXPECT_LT(e["markov"].get<double>(), e["ci"][0].get<double>()) << e.dump();  // and it is far off
 }
 
 // The threshold stage brackets the fall: from the cycle, a step landing just inside the survived

@@ -934,28 +934,38 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       // BiCGSTAB (Jacobi-preconditioned) first: with many terrain nodes a row holds Q x 16 entries and
       // a sparse LU's fill-in takes minutes and gigabytes (51^2 x 31 states: 40 M entries); the LU
       // only if it does not reach its tolerance
-      Eigen::VectorXd m, m_exit;  // expected steps walked from each state; probability of leaving the mesh
+      Eigen::VectorXd no_state = Eigen::VectorXd::Zero(states);  // nodes whose stand-in fell
+      for (long i = 0; i < states; ++i) no_state[i] = built.records[i].contains("x") ? 0.0 : 1.0;
+      const Eigen::VectorXd into_no_state = T * no_state;  // one step's probability of walking into one
+      std::vector<Eigen::VectorXd> rhs = {walk_on, exit_on, into_no_state}, sol(3);
       {
         Eigen::BiCGSTAB<Eigen::SparseMatrix<double>> it(M);
         it.setTolerance(1e-13);
         it.setMaxIterations(20000);
-        m = it.solve(walk_on);
-        bool ok = it.info() == Eigen::Success;
-        if (ok) {
-          m_exit = it.solve(exit_on);
+        bool ok = true;
+        for (size_t k = 0; k < rhs.size() && ok; ++k) {
+          sol[k] = it.solve(rhs[k]);
           ok = it.info() == Eigen::Success;
         }
         if (!ok) {
           Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(M);
-          m = lu.solve(walk_on);
-          m_exit = lu.solve(exit_on);
+          for (size_t k = 0; k < rhs.size(); ++k) sol[k] = lu.solve(rhs[k]);
         }
       }
-      double m_start = start_walk, exit_start = start_exit;
+      // expected steps walked from each state; probability of ending by leaving the mesh; of ending
+      // at a node whose stand-in state fell (the reduction's falls, not the walker's)
+      const Eigen::VectorXd &m = sol[0], &m_exit = sol[1], &m_no_state = sol[2];
+      double m_start = start_walk, exit_start = start_exit, no_state_start = 0.0;
       for (const auto& [col, wgt] : start_to) {
         m_start += wgt * m[col];
         exit_start += wgt * m_exit[col];
+        no_state_start += wgt * (no_state[col] + m_no_state[col]);
       }
+      // A chain whose walks mostly end where its stand-ins fall measures its mesh plane, not the
+      // walker: the paper's controlled gait at 1 cm roughness (0.74 at the defaults, chain 11.5
+      // against Monte Carlo 586 [530, 642] steps; its stand-ins fall from 1-2 sd out, 3% of them
+      // there, 16% at 2-3 sd). The compass gait and the simplest walker above: 0.10, 0.018.
+      entry["markov_stand_in_end_probability"] = no_state_start;
       // A walk from the cycle ends by leaving the mesh (not by a fall) with this probability; the
       // chain counts it as a fall (measured above: widening the box does not move the figure).
       entry["markov_exit_probability"] = exit_start;
