@@ -327,6 +327,7 @@ struct MeshGeometry {
   std::vector<double> half;    // mesh half-widths per dimension
   std::vector<double> multiplier_abs;
   long nodes() const { return d == 1 ? n : long(n) * n; }
+  double max_half() const { return *std::max_element(half.begin(), half.begin() + d); }
   double coordinate(int dim, long node) const {
     const long i = dim == 0 ? node % n : node / n;
     return -half[dim] + 2.0 * half[dim] * double(i) / double(n - 1);
@@ -361,6 +362,29 @@ void mesh_weights(const MeshGeometry& geo, const Eigen::VectorXd& sv, bool cubic
   if (geo.d == 1) wts[1] = {{0, 1.0}};
 }
 
+// Newton with a forward-difference Jacobian for r(s) = 0 (d unknowns, steps del): residual(s, r)
+// evaluates it and may fail (a stand-in's step falls); r holds its value at the start s. Converged
+// when converged(r), tested before each of max_iterations iterations. False if an evaluation fails,
+// an iterate is not finite or the iterations run out; s is the last iterate.
+template <class Residual, class Converged>
+bool newton_fd(const Residual& residual, Eigen::VectorXd& s, Eigen::VectorXd r, const Eigen::VectorXd& del,
+               int max_iterations, const Converged& converged) {
+  const long d = s.size();
+  for (int it = 0; it < max_iterations; ++it) {
+    if (converged(r)) return true;
+    Eigen::MatrixXd J(d, d);
+    for (long k = 0; k < d; ++k) {
+      Eigen::VectorXd sp = s, rk;
+      sp[k] += del[k];
+      if (!residual(sp, rk)) return false;
+      J.col(k) = (rk - r) / del[k];
+    }
+    s -= J.partialPivLu().solve(r);
+    if (!s.allFinite() || !residual(s, r)) return false;
+  }
+  return false;
+}
+
 // The image reduction's table: for each terrain node q, the mesh coordinates F_q(s) = R (x(s, q) - x*)
 // of the chain's states after landing at h_q, interpolated between the mesh nodes (the stage-1
 // states). A chain state (s, q) stands for x(s, q); a true post-impact state x' after landing at h_q
@@ -382,24 +406,21 @@ struct ImageTable {
     return v;
   }
 
-  // Newton on the interpolant (finite-difference Jacobian), from s; false if it did not converge
+  // Newton on the interpolant from s; false if it did not converge (to 1e-9 of the mesh's half-width
+  // after 40 iterations aiming at 1e-12)
   bool invert(int q, const Eigen::VectorXd& t, Eigen::VectorXd& s) const {
-    double scale = 0.0;
-    for (int k = 0; k < geo->d; ++k) scale = std::max(scale, geo->half[k]);
-    for (int it = 0; it < 40; ++it) {
-      const Eigen::VectorXd g = eval(q, s) - t;
-      if (g.lpNorm<Eigen::Infinity>() <= 1e-12 * scale) return true;
-      Eigen::MatrixXd J(geo->d, geo->d);
-      for (int k = 0; k < geo->d; ++k) {
-        Eigen::VectorXd sp = s;
-        const double del = 1e-7 * 2.0 * geo->half[k] / double(geo->n - 1);
-        sp[k] += del;
-        J.col(k) = (eval(q, sp) - t - g) / del;
-      }
-      s -= J.partialPivLu().solve(g);
-      if (!s.allFinite()) return false;
-    }
-    return (eval(q, s) - t).lpNorm<Eigen::Infinity>() <= 1e-9 * scale;
+    const double scale = geo->max_half();
+    auto residual = [&](const Eigen::VectorXd& sv, Eigen::VectorXd& r) {
+      r = eval(q, sv) - t;
+      return true;
+    };
+    Eigen::VectorXd del(geo->d);
+    for (int k = 0; k < geo->d; ++k) del[k] = 1e-7 * 2.0 * geo->half[k] / double(geo->n - 1);
+    const bool converged = newton_fd(residual, s, eval(q, s) - t, del, 40, [&](const Eigen::VectorXd& r) {
+      return r.lpNorm<Eigen::Infinity>() <= 1e-12 * scale;
+    });
+    if (converged) return true;
+    return s.allFinite() && (eval(q, s) - t).lpNorm<Eigen::Infinity>() <= 1e-9 * scale;
   }
 };
 
@@ -689,34 +710,21 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
                   const Eigen::VectorXd xt = biped ? w->mirror(st.x_plus) : st.x_plus;
                   const Eigen::VectorXd t = gp.R * (xt - cc.ref.x);
                   Eigen::VectorXd s = gp.R * (y - cc.ref.x);
-                  auto image_of = [&](const Eigen::VectorXd& sv, Eigen::VectorXd& out) {
+                  // each evaluation leaves its image in img: after a converged solve the last one was at
+                  // the final s (or none: y's own image, from sy)
+                  Eigen::VectorXd img = biped ? w->mirror(sy.x_plus) : sy.x_plus;
+                  auto residual = [&](const Eigen::VectorXd& sv, Eigen::VectorXd& r) {
                     const StepSummary q = w->step(cc.ref.x + gp.V * sv, cc.ref.side, &dk);
                     if (q.outcome != Outcome::kWalking) return false;
-                    out = biped ? w->mirror(q.x_plus) : q.x_plus;
+                    img = biped ? w->mirror(q.x_plus) : q.x_plus;
+                    r = gp.R * (img - cc.ref.x) - t;
                     return true;
                   };
-                  Eigen::VectorXd img = biped ? w->mirror(sy.x_plus) : sy.x_plus;
-                  double scale = 0.0;
-                  for (int d = 0; d < gp.d; ++d) scale = std::max(scale, gp.half[d]);
-                  bool ok = true;
-                  for (int it = 0; it < 20 && ok; ++it) {
-                    const Eigen::VectorXd res = gp.R * (img - cc.ref.x) - t;
-                    if (res.norm() < 1e-8 * scale) {
-                      matched = true;
-                      break;
-                    }
-                    Eigen::MatrixXd J(gp.d, gp.d);
-                    for (int d = 0; d < gp.d && ok; ++d) {
-                      Eigen::VectorXd sp = s, o;
-                      const double del = 1e-5 * gp.half[d];
-                      sp[d] += del;
-                      ok = image_of(sp, o);
-                      if (ok) J.col(d) = (gp.R * (o - img)) / del;
-                    }
-                    if (!ok) break;
-                    s -= J.partialPivLu().solve(res);
-                    ok = image_of(s, img);
-                  }
+                  Eigen::VectorXd del(gp.d);
+                  for (int d = 0; d < gp.d; ++d) del[d] = 1e-5 * gp.half[d];
+                  const double scale = gp.max_half();
+                  matched = newton_fd(residual, s, gp.R * (img - cc.ref.x) - t, del, 20,
+                                      [&](const Eigen::VectorXd& r) { return r.norm() < 1e-8 * scale; });
                   if (matched) x = img;
                   else ++fallbacks;  // no such stand-in: the spectral one, as the chain does
                 }
@@ -838,6 +846,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
         AxisWeights wts[2];
         bool outside = false;
         mesh_weights(geo, sv, cubic, false, wts, outside);
+        const bool spectral_outside = outside;
         if (image) outside = false;  // the destinations are the image's (per terrain node, below)
         if (outside) ++outside_count;
         // per terrain bin: the probability of walking on and the node whose destination it takes
@@ -897,21 +906,23 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
           } else {
             walk_on[st] += p;
           }
+          AxisWeights wq[2];
+          const AxisWeights* dest = wts;  // the destination's weights per axis: spectral, or the image's
           if (image) {
             // the stand-in whose image after landing at h_qd has the true end state's mesh coordinates
             const std::vector<double> tv = steps.records[st * Q + qd]["t"].get<std::vector<double>>();
             Eigen::VectorXd s_dest = sv;
             const bool matched = table.invert(static_cast<int>(qd), Eigen::Map<const Eigen::VectorXd>(tv.data(), long(tv.size())), s_dest);
             if (!matched) ++unmatched;
-            AxisWeights wq[2];
             bool out_q = false;
             mesh_weights(geo, s_dest, cubic, false, wq, out_q);
             if (out_q || !matched) {
               // no stand-in in the mesh has this image: the spectral one (the projection of the state
               // the step started from), as the projected Monte Carlo does
               ++image_fallback;
-              s_dest = sv;
-              mesh_weights(geo, s_dest, cubic, false, wq, out_q);
+              out_q = spectral_outside;
+            } else {
+              dest = wq;
             }
             if (out_q) {
               // the step walked, to a state the chain cannot hold: it ends there (counted as a fall)
@@ -919,12 +930,9 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
               ++image_outside;
               continue;
             }
-            for (const auto& [i0, w0] : wq[0])
-              for (const auto& [i1, w1] : wq[1]) add(i1 * geo.n + i0, w0 * w1);
-            continue;
           }
-          for (const auto& [i0, w0] : wts[0])
-            for (const auto& [i1, w1] : wts[1]) add(i1 * geo.n + i0, w0 * w1);
+          for (const auto& [i0, w0] : dest[0])
+            for (const auto& [i1, w1] : dest[1]) add(i1 * geo.n + i0, w0 * w1);
         }
       }
       Eigen::SparseMatrix<double> T(states, states), I(states, states);
