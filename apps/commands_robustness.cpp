@@ -63,6 +63,11 @@ void print_text(const MeasureResult& r) {
                 s["axes"][0].get<std::string>().c_str(), s["axes"][1].get<std::string>().c_str(), s["cells"].get<long>(),
                 s["cells"].get<long>(), 100 * s["survived_fraction"].get<double>(), 100 * s["converged_fraction"].get<double>());
   } else if (r.measure == "mfpt") {
+    if (s.value("dropped_multiplier_significant", false))
+      std::printf("note: the chain's mesh (%d coordinates) leaves out a mode with multiplier %.3g, which a step "
+                  "remembers; its reduction is then not exact (compass gait on 2 coordinates: +3.3%%). Set "
+                  "robustness.mfpt.mesh_dims to span it (3 coordinates at most)\n",
+                  s["mesh_dims"].get<int>(), s["dropped_multiplier"].get<double>());
     for (const json& e : s["results"]) {
       std::printf("roughness %.6g: Markov chain %s, Monte Carlo %s", e["roughness"].get<double>(),
                   e.contains("markov") ? std::to_string(e["markov"].get<double>()).c_str() : "-",
@@ -76,9 +81,9 @@ void print_text(const MeasureResult& r) {
                     e["markov_exit_probability"].get<double>());
       if (e.contains("markov_stand_in_end_probability")) {
         const double p = e["markov_stand_in_end_probability"].get<double>();
-        std::printf("  the chain's walks end where its stand-in state (on the mesh plane) falls with probability %.3g\n", p);
+        std::printf("  the chain's walks end where its stand-in state (on the mesh) falls with probability %.3g\n", p);
         if (p > 0.5)
-          std::printf("  warning: most of the chain's walks end at its stand-ins' falls, not the walker's: the mesh plane "
+          std::printf("  warning: most of the chain's walks end at its stand-ins' falls, not the walker's: the mesh "
                       "does not represent this gait's states at this roughness; take the Monte Carlo figure\n");
       }
       if (e.contains("projected_mc") && !e["projected_mc"].is_null()) {

@@ -492,6 +492,49 @@ TEST(Measures, MfptChainReportsWhereItsStandInsFall) {
   EXPECT_LT(e["markov"].get<double>(), e["ci"][0].get<double>()) << e.dump();  // and it is far off
 }
 
+// The chain's mesh spans the modes robustness.mfpt.mesh_dims asks for, by modulus, and reports the
+// largest multiplier it leaves out: the compass gait's complex pair leaves its 0.13 (a step remembers
+// it: the 2-D reduction is 3.3% high, measured in src/robustness/mfpt.cpp), the 3-D mesh leaves only
+// the structural zero. A dimension the modes cannot fill (one coordinate of a complex pair) is an
+// error that names the key.
+TEST(Measures, MfptMeshSpansTheModesAStepRemembers) {
+  Config c = data("compass_gait.yaml");
+  c.set_value("disturbance.terrain.height_sd", 0.004);
+  c.set_value("robustness.mfpt.mesh", 7.0);
+  c.set_value("robustness.mfpt.terrain_nodes", 3.0);
+  c.set_value("robustness.mfpt.samples", 10.0);
+  c.set_value("robustness.mfpt.max_steps", 50.0);
+  const json two = run_measure("mfpt", c, threads(2)).summary;
+  const std::vector<double> moduli = two["eigen_moduli"].get<std::vector<double>>();
+  ASSERT_EQ(moduli.size(), 4u);
+  EXPECT_EQ(two["mesh_dims"].get<int>(), 2);
+  EXPECT_NEAR(two["dropped_multiplier"].get<double>(), moduli[2], 1e-12);
+  EXPECT_GT(moduli[2], 0.1);
+  EXPECT_TRUE(two["dropped_multiplier_significant"].get<bool>());
+  c.set_value("robustness.mfpt.mesh_dims", 3.0);
+  c.set_value("robustness.mfpt.mesh_minor", 3.0);
+  const json three = run_measure("mfpt", c, threads(2)).summary;
+  EXPECT_EQ(three["mesh_dims"].get<int>(), 3);
+  EXPECT_EQ(three["mesh_minor"].get<int>(), 3);
+  EXPECT_LT(three["dropped_multiplier"].get<double>(), 1e-10);
+  EXPECT_FALSE(three["dropped_multiplier_significant"].get<bool>());
+  const json& e = three["results"][0];
+  EXPECT_EQ(e["mesh_half_widths"].size(), 3u);
+  EXPECT_EQ(e["markov_states"].get<long>(), 7 * 7 * 3 * 3);
+  // the third axis' half-width in its own standard deviations: 8 by default, 4 asked
+  c.set_value("robustness.mfpt.mesh_sigmas_minor", 4.0);
+  const json narrow = run_measure("mfpt", c, threads(2)).summary["results"][0];
+  EXPECT_NEAR(narrow["mesh_half_widths"][2].get<double>(), 0.5 * e["mesh_half_widths"][2].get<double>(), 1e-12);
+  EXPECT_EQ(narrow["mesh_half_widths"][0].get<double>(), e["mesh_half_widths"][0].get<double>());
+  c.set_value("robustness.mfpt.mesh_dims", 1.0);
+  try {
+    run_measure("mfpt", c, threads(2));
+    ADD_FAILURE() << "one coordinate of a complex pair was accepted";
+  } catch (const ConfigError& err) {
+    EXPECT_NE(std::string(err.what()).find("robustness.mfpt.mesh_dims"), std::string::npos) << err.what();
+  }
+}
+
 // The threshold stage brackets the fall: from the cycle, a step landing just inside the survived
 // heights walks, one just outside falls (the bisection's resolution is 1e-3 sd). Rough enough
 // ground that the cycle's own step falls within the search (8 sd): about -0.30 m and +0.08 m.

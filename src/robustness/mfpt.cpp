@@ -11,8 +11,10 @@
 // the starting side, which needs a symmetric gait), h_k the landing height of step k drawn
 // independently each step. A post-impact state after uneven ground is off the flat-ground section
 // (by a component proportional to h), so the chain state remembers the last terrain node:
-//   state (s, qp), s a node of a mesh of d = 1 or 2 coordinates along the dominant eigendirection(s)
-//   of dP/dx at the cycle (a complex pair: real and imaginary parts), qp one of Q terrain nodes,
+//   state (s, qp), s a node of a mesh of d = 1 to 3 coordinates along eigendirections of dP/dx at
+//   the cycle (a complex pair: real and imaginary parts): the dominant mode's (mesh_dims 0), or the
+//   modes by modulus that fill mesh_dims (robustness.mfpt.mesh nodes per axis of the dominant mode,
+//   mesh_minor per axis of the others), qp one of Q terrain nodes,
 //   stands for x(s, qp) = P(x* + V s, h_qp), a true post-impact state (stage 1 simulates it);
 //   a step from it with terrain node q (probability p_q) falls or walks to x' = P(x(s, qp), h_q)
 //   (stage 2 simulates it and keeps x''s mesh coordinates t' = R (x' - x*), R the spectral
@@ -33,7 +35,30 @@
 // The mesh spans +- mesh_sigmas standard deviations of the linearised stationary spread
 // (x_{k+1} - x* = A (x_k - x*) + b h_k).
 //
-// Measured with the image reduction (the defaults: cubic, 51 nodes per axis, Q = 21, nodes):
+// The mesh should span every mode a step remembers (the summary's dropped_multiplier: the largest
+// multiplier off the mesh; the command prints a note when it is 1% of the dominant or more). The
+// compass gait's complex pair (0.58) leaves its third mode (0.13) off a 2-D mesh, and that is what
+// its 2-D chain's error below is: the projected Monte Carlo (32000 walks, the Monte Carlo's
+// streams; Monte Carlo 41.90 [41.50, 42.30]) gives 43.30 on the 2-D mesh (+3.3%, about 4 standard
+// errors of the paired difference) and 41.73 on the 3-D one (mesh_dims 3: -0.4%, inside). The
+// 3-D chain (compass gait, height sd 2.5 mm; mesh / mesh_minor / Q):
+//   Q = 11:  31/9 44.09   41/7 42.54   51/5 43.05   51/7 42.65   51/9 42.23   51/11 42.44
+//   Q = 15:  51/7 41.95   51/9 41.54        Q = 21:  41/9 42.16 (273 s, 4.7 GB on 2 cores)
+// so at Q >= 15 it lies inside the 32000-walk interval, from 41 nodes on the dominant axes and 7 on
+// the third; the minor axis converges unevenly (5 to 11 nodes: 43.05, 42.65, 42.23, 42.44), 31
+// dominant nodes are too few. Its Q error is about the walker's own: a Monte Carlo on the chain's
+// 11 terrain heights (each draw replaced by its bin's node, a local experiment) lives 0.77 steps
+// longer on the same 16000 streams (42.84 against 42.07), the 3-D chain at Q = 11 0.5-0.9 above
+// the 3-D projected Monte Carlo. Tried for the terrain nodes and not kept: nodes with the normal's
+// fourth moment too (h = c1 e + c3 e^3 of the conditional means e): the walker's own figure on
+// them moves the other way (40.68 at Q = 11), the chain by the same -1.7 steps at Q = 11 and 21;
+// sub-bins (each bin's end states interpolated in the landing height between the nodes): erratic
+// in the number of sub-bins (Q = 11: 45.11, 42.66, 42.19, 42.46, 43.20, 43.68, 43.97 at 1, 2, 3, 5,
+// 7, 11, 21 sub-bins), the outer sub-bins beyond the outer nodes taking their survival.
+// The 2-D mesh leaves the paper's controlled gait (step map: pair 0.69, then 0.167, 3.3e-4) as
+// unusable as before; a 3-D mesh raises its chain from 7.8 to 98.8 steps at 15 / 5 nodes, Q = 5
+// (Monte Carlo 586 at 1 cm), its stand-ins still falling (end probability above 1 with cubic weights).
+// Measured with the image reduction (the defaults: cubic, 51 nodes per axis, Q = 21, nodes; 2-D):
 //   compass gait, height sd 2.5 mm: Monte Carlo 42.09 [41.27, 42.92] (8000 walks), 41.90
 //   [41.50, 42.30] (32000); projected Monte Carlo (below) 43.11 (8000). Chain:
 //     mesh nodes (Q = 21)   31 41.57   51 43.76   71 44.10
@@ -318,19 +343,30 @@ Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& L, const Eigen::Mat
 }
 
 constexpr double kThresholdSigmas = 8.0;       // outward search for a fall threshold (standard deviations)
+constexpr double kMeshModeFraction = 0.01;     // a mode off the mesh above this fraction of the dominant multiplier: reported
 constexpr double kThresholdResolution = 1e-3;  // bisection stops at this width (standard deviations)
 
 struct MeshGeometry {
-  int d = 1, n = 61;
+  int d = 1;
+  int n[3] = {61, 1, 1};          // nodes per axis (1 beyond d)
+  long stride[3] = {1, 61, 61};   // node index = sum of axis index x stride
   Eigen::MatrixXd V;           // N x d: the mesh directions
   Eigen::MatrixXd R;           // d x N: mesh coordinates of a state offset (spectral projection)
   std::vector<double> half;    // mesh half-widths per dimension
   std::vector<double> multiplier_abs;
-  long nodes() const { return d == 1 ? n : long(n) * n; }
+  void set_axes(int n0, int n1, int n2) {
+    n[0] = n0;
+    n[1] = d > 1 ? n1 : 1;
+    n[2] = d > 2 ? n2 : 1;
+    stride[0] = 1;
+    stride[1] = n[0];
+    stride[2] = long(n[0]) * n[1];
+  }
+  long nodes() const { return long(n[0]) * n[1] * n[2]; }
   double max_half() const { return *std::max_element(half.begin(), half.begin() + d); }
+  long axis_index(int dim, long node) const { return (node / stride[dim]) % n[dim]; }
   double coordinate(int dim, long node) const {
-    const long i = dim == 0 ? node % n : node / n;
-    return -half[dim] + 2.0 * half[dim] * double(i) / double(n - 1);
+    return -half[dim] + 2.0 * half[dim] * double(axis_index(dim, node)) / double(n[dim] - 1);
   }
 };
 
@@ -340,15 +376,16 @@ using AxisWeights = std::vector<std::pair<long, double>>;  // (node index along 
 // -1/2) or linear, linear in the edge cells. A coordinate outside the mesh sets outside; the weights
 // are then the edge cell's (clamped), or with extrapolate its linear weights continued beyond it.
 void mesh_weights(const MeshGeometry& geo, const Eigen::VectorXd& sv, bool cubic, bool extrapolate,
-                  AxisWeights (&wts)[2], bool& outside) {
+                  AxisWeights (&wts)[3], bool& outside) {
   outside = false;
   for (int k = 0; k < geo.d; ++k) {
-    const double u = (sv[k] + geo.half[k]) / (2.0 * geo.half[k]) * (geo.n - 1);
-    if (u < 0.0 || u > geo.n - 1) outside = true;
-    const double uc = std::clamp(u, 0.0, double(geo.n - 1) - 1e-12);
+    const int n = geo.n[k];
+    const double u = (sv[k] + geo.half[k]) / (2.0 * geo.half[k]) * (n - 1);
+    if (u < 0.0 || u > n - 1) outside = true;
+    const double uc = std::clamp(u, 0.0, double(n - 1) - 1e-12);
     const long i0 = static_cast<long>(std::floor(uc));
     const double t = (extrapolate ? u : uc) - double(i0);
-    if (cubic && i0 >= 1 && i0 + 2 <= geo.n - 1) {
+    if (cubic && i0 >= 1 && i0 + 2 <= n - 1) {
       // Keys (1981) cubic convolution, a = -1/2 (Catmull-Rom): exact for quadratics
       const double t2 = t * t, t3 = t2 * t;
       wts[k] = {{i0 - 1, -0.5 * t3 + t2 - 0.5 * t},
@@ -359,7 +396,15 @@ void mesh_weights(const MeshGeometry& geo, const Eigen::VectorXd& sv, bool cubic
       wts[k] = {{i0, 1.0 - t}, {i0 + 1, t}};
     }
   }
-  if (geo.d == 1) wts[1] = {{0, 1.0}};
+  for (int k = geo.d; k < 3; ++k) wts[k] = {{0, 1.0}};
+}
+
+// Calls f(node, weight) for every mesh node in the tensor product of the axes' weights.
+template <class F>
+void for_each_weight(const MeshGeometry& geo, const AxisWeights (&wts)[3], const F& f) {
+  for (const auto& [i0, w0] : wts[0])
+    for (const auto& [i1, w1] : wts[1])
+      for (const auto& [i2, w2] : wts[2]) f(i0 + i1 * geo.stride[1] + i2 * geo.stride[2], (w0 * w1) * w2);
 }
 
 // Newton with a forward-difference Jacobian for r(s) = 0 (d unknowns, steps del): residual(s, r)
@@ -397,12 +442,12 @@ struct ImageTable {
   std::vector<std::vector<Eigen::VectorXd>> F;  // [q][node]
 
   Eigen::VectorXd eval(int q, const Eigen::VectorXd& s) const {
-    AxisWeights wts[2];
+    AxisWeights wts[3];
     bool outside = false;
     mesh_weights(*geo, s, cubic, true, wts, outside);
     Eigen::VectorXd v = Eigen::VectorXd::Zero(geo->d);
-    for (const auto& [i0, w0] : wts[0])
-      for (const auto& [i1, w1] : wts[1]) v += (w0 * w1) * F[static_cast<size_t>(q)][static_cast<size_t>(i1 * geo->n + i0)];
+    const std::vector<Eigen::VectorXd>& Fq = F[static_cast<size_t>(q)];
+    for_each_weight(*geo, wts, [&](long node, double w) { v += w * Fq[static_cast<size_t>(node)]; });
     return v;
   }
 
@@ -415,7 +460,7 @@ struct ImageTable {
       return true;
     };
     Eigen::VectorXd del(geo->d);
-    for (int k = 0; k < geo->d; ++k) del[k] = 1e-7 * 2.0 * geo->half[k] / double(geo->n - 1);
+    for (int k = 0; k < geo->d; ++k) del[k] = 1e-7 * 2.0 * geo->half[k] / double(geo->n[k] - 1);
     const bool converged = newton_fd(residual, s, eval(q, s) - t, del, 40, [&](const Eigen::VectorXd& r) {
       return r.lpNorm<Eigen::Infinity>() <= 1e-12 * scale;
     });
@@ -445,6 +490,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   const double confidence = config.number("robustness.mfpt.confidence");
   const int Q = static_cast<int>(config.integer("robustness.mfpt.terrain_nodes"));
   const double sigmas = config.number("robustness.mfpt.mesh_sigmas");
+  const double sigmas_minor = config.number("robustness.mfpt.mesh_sigmas_minor");
   const bool cubic = config.string("robustness.mfpt.interpolation") == "cubic";
   const bool thresholds = config.string("robustness.mfpt.fall_probability") == "thresholds";
   const std::string placement = config.string("robustness.mfpt.node_placement");
@@ -484,44 +530,81 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   const Eigen::VectorXd bh = (one_step(*walker, c.ref.x, &dp, fell) - one_step(*walker, c.ref.x, &dm, fell)) / (2 * hb);
 
   // Mesh coordinates: the spectral projection onto the dominant mode (a real multiplier: one
-  // coordinate; a complex pair: two, along the real and imaginary parts of its eigenvector), from
-  // the left eigenvectors. Not from the inverse of the whole eigenvector matrix: the structural zero
-  // multipliers can be defective (simplest walker: a double zero), making that inverse meaningless.
+  // coordinate; a complex pair: two, along the real and imaginary parts of its eigenvector), and with
+  // robustness.mfpt.mesh_dims beyond it the next modes by modulus, from the left eigenvectors. Not
+  // from the inverse of the whole eigenvector matrix: the structural zero multipliers can be
+  // defective (simplest walker: a double zero), making that inverse meaningless.
   Eigen::EigenSolver<Eigen::MatrixXd> es(A), esl(A.transpose());
-  int dom = 0;
-  for (int i = 1; i < N; ++i)
-    if (std::abs(es.eigenvalues()[i]) > std::abs(es.eigenvalues()[dom]) + 1e-12 ||
-        (std::abs(std::abs(es.eigenvalues()[i]) - std::abs(es.eigenvalues()[dom])) <= 1e-12 &&
-         es.eigenvalues()[i].imag() > es.eigenvalues()[dom].imag()))
-      dom = i;
-  const std::complex<double> lam = es.eigenvalues()[dom];
-  const bool complex_dominant = std::abs(lam.imag()) > 1e-9 * std::max(1.0, std::abs(lam));
+  std::vector<int> order(static_cast<size_t>(N));
+  for (int i = 0; i < N; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const std::complex<double> la = es.eigenvalues()[a], lb = es.eigenvalues()[b];
+    if (std::abs(std::abs(la) - std::abs(lb)) > 1e-12) return std::abs(la) > std::abs(lb);
+    return la.imag() > lb.imag();  // of a complex pair, the one with positive imaginary part first
+  });
+  auto is_complex = [&](int i) {
+    const std::complex<double> l = es.eigenvalues()[i];
+    return std::abs(l.imag()) > 1e-9 * std::max(1.0, std::abs(l));
+  };
+  // the modes in that order, each taken once (a complex pair by its positive-imaginary member)
+  std::vector<int> modes;
+  for (int i : order)
+    if (!is_complex(i) || es.eigenvalues()[i].imag() > 0.0) modes.push_back(i);
+  const bool complex_dominant = is_complex(modes[0]);
   MeshGeometry geo;
+  const int dominant_dims = complex_dominant ? 2 : 1;
   geo.d = static_cast<int>(config.integer("robustness.mfpt.mesh_dims"));
-  if (geo.d == 0) geo.d = complex_dominant ? 2 : 1;
-  geo.n = static_cast<int>(config.integer("robustness.mfpt.mesh"));
-  if (geo.n % 2 == 0) ++geo.n;  // a node on the cycle
-  if (complex_dominant && geo.d == 1)
-    throw ConfigError("robustness.mfpt.mesh_dims: the dominant multiplier is complex; use 2");
-  if (!complex_dominant && geo.d == 2)
-    throw ConfigError("robustness.mfpt.mesh_dims: the dominant multiplier is real; use 1");
-  int left = 0;  // the left eigenvector: A^T w = conj(lambda) w
-  for (int i = 1; i < N; ++i)
-    if (std::abs(esl.eigenvalues()[i] - std::conj(lam)) < std::abs(esl.eigenvalues()[left] - std::conj(lam))) left = i;
-  const Eigen::VectorXcd v = es.eigenvectors().col(dom);
-  Eigen::VectorXcd w = esl.eigenvectors().col(left);
-  w /= std::conj(w.dot(v));  // w^H v = 1 (Eigen's dot conjugates its first argument)
+  if (geo.d == 0) geo.d = dominant_dims;
+  std::vector<int> mesh_modes;
+  {
+    int dims = 0;
+    std::string fill;
+    for (int i : modes) {
+      if (dims >= geo.d) break;
+      dims += is_complex(i) ? 2 : 1;
+      mesh_modes.push_back(i);
+      fill += (fill.empty() ? "" : ", ") + std::to_string(dims);
+    }
+    if (dims != geo.d)
+      throw ConfigError("robustness.mfpt.mesh_dims: the modes by modulus (a complex pair: two coordinates) fill " +
+                        fill + " coordinates, not " + std::to_string(geo.d));
+  }
+  int n_major = static_cast<int>(config.integer("robustness.mfpt.mesh"));
+  if (n_major % 2 == 0) ++n_major;  // a node on the cycle
+  int n_minor = static_cast<int>(config.integer("robustness.mfpt.mesh_minor"));
+  if (n_minor == 0) n_minor = n_major;
+  if (n_minor % 2 == 0) ++n_minor;
+  geo.set_axes(n_major, dominant_dims >= 2 ? n_major : n_minor, n_minor);
   geo.V.resize(N, geo.d);
   geo.R.resize(geo.d, N);
-  if (complex_dominant) {  // x - x* = 2 Re(c v), c = w^H (x - x*): coordinates a = 2 Re c, b = -2 Im c
-    geo.V.col(0) = v.real();
-    geo.V.col(1) = v.imag();
-    geo.R.row(0) = 2.0 * w.real().transpose();
-    geo.R.row(1) = 2.0 * w.imag().transpose();
-  } else {
-    geo.V.col(0) = v.real();
-    geo.R.row(0) = w.real().transpose() / w.real().dot(v.real());
+  {
+    int k = 0;
+    for (int i : mesh_modes) {
+      const std::complex<double> lam = es.eigenvalues()[i];
+      int left = 0;  // the left eigenvector: A^T w = conj(lambda) w
+      for (int j = 1; j < N; ++j)
+        if (std::abs(esl.eigenvalues()[j] - std::conj(lam)) < std::abs(esl.eigenvalues()[left] - std::conj(lam))) left = j;
+      const Eigen::VectorXcd v = es.eigenvectors().col(i);
+      Eigen::VectorXcd w = esl.eigenvectors().col(left);
+      w /= std::conj(w.dot(v));  // w^H v = 1 (Eigen's dot conjugates its first argument)
+      if (is_complex(i)) {  // x - x* = 2 Re(c v), c = w^H (x - x*): coordinates a = 2 Re c, b = -2 Im c
+        geo.V.col(k) = v.real();
+        geo.V.col(k + 1) = v.imag();
+        geo.R.row(k) = 2.0 * w.real().transpose();
+        geo.R.row(k + 1) = 2.0 * w.imag().transpose();
+        k += 2;
+      } else {
+        geo.V.col(k) = v.real();
+        geo.R.row(k) = w.real().transpose() / w.real().dot(v.real());
+        k += 1;
+      }
+    }
   }
+  // the largest multiplier of the modes the mesh leaves out: a step remembers them, and the image
+  // reduction is exact only when it does not (compass gait on a 2-D mesh: its 0.13 costs +3.3%)
+  double dropped_multiplier = 0.0;
+  for (size_t m = mesh_modes.size(); m < modes.size(); ++m)
+    dropped_multiplier = std::max(dropped_multiplier, std::abs(es.eigenvalues()[modes[m]]));
   for (int i = 0; i < N; ++i) geo.multiplier_abs.push_back(std::abs(es.eigenvalues()[i]));
   std::sort(geo.multiplier_abs.rbegin(), geo.multiplier_abs.rend());
   // linearised stationary covariance of the mesh coordinates: S = L S L^T + beta beta^T sd^2
@@ -544,7 +627,8 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
     // stationary spread (Lyapunov, by iteration: the leading block is stable)
     const Eigen::MatrixXd Sg = stationary_covariance(Ld, bd * bd.transpose() * sd * sd, 10000);
     geo.half.assign(static_cast<size_t>(geo.d), 0.0);
-    for (int k = 0; k < geo.d; ++k) geo.half[k] = sigmas * std::sqrt(std::max(Sg(k, k), 1e-300));
+    for (int k = 0; k < geo.d; ++k)
+      geo.half[k] = (k < dominant_dims || sigmas_minor <= 0.0 ? sigmas : sigmas_minor) * std::sqrt(std::max(Sg(k, k), 1e-300));
     const TerrainNodes tn = terrain_nodes(sd, c.spec.terrain_uniform, Q, placement);
     const std::vector<double>& hq = tn.h;
     const long nodes = geo.nodes();
@@ -558,7 +642,11 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
     const Eigen::VectorXd xs = c.ref.x;
     const int side = c.ref.side;
     const long states = nodes * Q;
-    json extra = {{"roughness", sd}, {"mesh", geo.n}, {"dims", geo.d}, {"nodes", Q}, {"sigmas", sigmas}};
+    json extra = {{"roughness", sd}, {"mesh", geo.n[0]}, {"dims", geo.d}, {"nodes", Q}, {"sigmas", sigmas}};
+    if (geo.d > dominant_dims) {
+      extra["mesh_minor"] = n_minor;
+      extra["sigmas_minor"] = sigmas_minor;
+    }
     auto step_task = [config, side, biped]() {
       std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
       return [w, side, biped](const Eigen::VectorXd& x, double h, json& rec) {
@@ -765,11 +853,44 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
     }
     if (markov_complete) {
       // State (node, qp) stands for x(node, qp); a step from it with terrain node q walks (stage 2)
-      // or falls, and its result x(node', q) is represented by the mesh coordinates of the state it
-      // started from: s' = R (x(node, qp) - x*), spread over the neighbouring nodes by bilinear
-      // weights (outside the mesh: a fall). The next state's own deviation off the mesh plane is
-      // dropped before its step, which the map's structural zero multipliers forget to first order.
-      std::vector<Eigen::Triplet<double>> trip;
+      // or falls, and its result goes to the chain state (s', q) of the reduction (image or spectral,
+      // top of the file), spread over the neighbouring nodes by the interpolation's weights (outside
+      // the mesh: the walk ends there).
+      // M = I - T assembled row by row (the rows come in order), each row's entries merged by column
+      // in the order they were added: no triplet list (a 3-D mesh's chain holds 10^8 of them)
+      Eigen::VectorXd no_state = Eigen::VectorXd::Zero(states);  // nodes whose stand-in fell
+      for (long i = 0; i < states; ++i) no_state[i] = built.records[i].contains("x") ? 0.0 : 1.0;
+      Eigen::VectorXd into_no_state = Eigen::VectorXd::Zero(states);  // one step's probability of walking into one
+      Eigen::SparseMatrix<double, Eigen::RowMajor> M(states, states);
+      M.reserve(Eigen::Index(std::min<double>(double(states) * Q * 16.0, 2e8)));
+      std::vector<std::pair<long, double>> row;  // (column, T entry) of the row being assembled
+      long rows_done = 0;
+      auto close_rows = [&](long upto) {  // rows [rows_done, upto) are complete; the buffer is the last one's
+        for (; rows_done < upto; ++rows_done) {
+          const long i = rows_done;
+          std::stable_sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+          M.startVec(i);
+          bool diagonal = false;
+          for (size_t k = 0; k < row.size();) {
+            const long col = row[k].first;
+            double t = 0.0;
+            for (; k < row.size() && row[k].first == col; ++k) t += row[k].second;
+            into_no_state[i] += t * no_state[col];
+            if (!diagonal && col > i) {
+              M.insertBack(i, i) = 1.0;
+              diagonal = true;
+            }
+            if (col == i) {
+              M.insertBack(i, i) = 1.0 - t;
+              diagonal = true;
+            } else {
+              M.insertBack(i, col) = -t;
+            }
+          }
+          if (!diagonal) M.insertBack(i, i) = 1.0;
+          row.clear();
+        }
+      };
       Eigen::VectorXd walk_on = Eigen::VectorXd::Zero(states);  // T 1: probability of walking on
       // probability of a step that walks to a state outside the mesh (counted as a fall)
       Eigen::VectorXd exit_on = Eigen::VectorXd::Zero(states);
@@ -805,18 +926,18 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
             std::vector<char> next = known;
             for (long node = 0; node < nodes; ++node) {
               if (known[node]) continue;
-              const long i = node % geo.n, j = geo.d == 1 ? 0 : node / geo.n;
               Eigen::VectorXd sum = Eigen::VectorXd::Zero(geo.d);
               int cnt = 0;
-              const long nb[4][2] = {{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}};
-              for (const auto& ij : nb) {
-                if (ij[0] < 0 || ij[0] >= geo.n || ij[1] < 0 || ij[1] >= (geo.d == 1 ? 1 : geo.n)) continue;
-                const long m = ij[1] * geo.n + ij[0];
-                if (known[m]) {
-                  sum += nl[m];
-                  ++cnt;
+              for (int k = 0; k < geo.d; ++k)
+                for (int dir : {-1, 1}) {
+                  const long ik = geo.axis_index(k, node) + dir;
+                  if (ik < 0 || ik >= geo.n[k]) continue;
+                  const long m = node + dir * geo.stride[k];
+                  if (known[m]) {
+                    sum += nl[m];
+                    ++cnt;
+                  }
                 }
-              }
               if (cnt > 0) {
                 nl[node] = sum / cnt;
                 next[node] = 1;
@@ -835,6 +956,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       double start_walk = 0.0;
       std::vector<std::pair<long, double>> start_to;
       for (long st = 0; st <= states; ++st) {
+        close_rows(st);
         Eigen::VectorXd x = xs;
         if (st < states) {
           if (!built.records[st].contains("x")) continue;  // no such state: absorbing
@@ -843,7 +965,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
         }
         const Eigen::VectorXd sv = geo.R * (x - xs);
         // per mesh dimension: the nodes and weights that interpolate at the state's coordinate
-        AxisWeights wts[2];
+        AxisWeights wts[3];
         bool outside = false;
         mesh_weights(geo, sv, cubic, false, wts, outside);
         const bool spectral_outside = outside;
@@ -898,7 +1020,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
             if (st == states) {
               start_to.emplace_back(node * Q + qd, p * wgt);
             } else {
-              trip.emplace_back(st, node * Q + qd, p * wgt);
+              row.emplace_back(node * Q + qd, p * wgt);
             }
           };
           if (st == states) {
@@ -906,8 +1028,8 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
           } else {
             walk_on[st] += p;
           }
-          AxisWeights wq[2];
-          const AxisWeights* dest = wts;  // the destination's weights per axis: spectral, or the image's
+          AxisWeights wq[3];
+          const AxisWeights(*dest)[3] = &wts;  // the destination's weights per axis: spectral, or the image's
           if (image) {
             // the stand-in whose image after landing at h_qd has the true end state's mesh coordinates
             const std::vector<double> tv = steps.records[st * Q + qd]["t"].get<std::vector<double>>();
@@ -922,7 +1044,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
               ++image_fallback;
               out_q = spectral_outside;
             } else {
-              dest = wq;
+              dest = &wq;
             }
             if (out_q) {
               // the step walked, to a state the chain cannot hold: it ends there (counted as a fall)
@@ -931,23 +1053,17 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
               continue;
             }
           }
-          for (const auto& [i0, w0] : dest[0])
-            for (const auto& [i1, w1] : dest[1]) add(i1 * geo.n + i0, w0 * w1);
+          for_each_weight(geo, *dest, add);
         }
       }
-      Eigen::SparseMatrix<double> T(states, states), I(states, states);
-      T.setFromTriplets(trip.begin(), trip.end());
-      I.setIdentity();
-      const Eigen::SparseMatrix<double> M = I - T;
+      close_rows(states);
+      M.finalize();
       // BiCGSTAB (Jacobi-preconditioned) first: with many terrain nodes a row holds Q x 16 entries and
       // a sparse LU's fill-in takes minutes and gigabytes (51^2 x 31 states: 40 M entries); the LU
       // only if it does not reach its tolerance
-      Eigen::VectorXd no_state = Eigen::VectorXd::Zero(states);  // nodes whose stand-in fell
-      for (long i = 0; i < states; ++i) no_state[i] = built.records[i].contains("x") ? 0.0 : 1.0;
-      const Eigen::VectorXd into_no_state = T * no_state;  // one step's probability of walking into one
       std::vector<Eigen::VectorXd> rhs = {walk_on, exit_on, into_no_state}, sol(3);
       {
-        Eigen::BiCGSTAB<Eigen::SparseMatrix<double>> it(M);
+        Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor>> it(M);
         it.setTolerance(1e-13);
         it.setMaxIterations(20000);
         bool ok = true;
@@ -956,7 +1072,8 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
           ok = it.info() == Eigen::Success;
         }
         if (!ok) {
-          Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(M);
+          const Eigen::SparseMatrix<double> Mc = M;  // the LU wants columns
+          Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(Mc);
           for (size_t k = 0; k < rhs.size(); ++k) sol[k] = lu.solve(rhs[k]);
         }
       }
@@ -1045,8 +1162,12 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   r.summary["reference"] = reference_json(c);
   r.summary["results"] = per;
   r.summary["mesh_dims"] = geo.d;
-  r.summary["mesh"] = geo.n;
+  r.summary["mesh"] = geo.n[0];
+  if (geo.d > dominant_dims) r.summary["mesh_minor"] = n_minor;
   r.summary["terrain_nodes"] = Q;
+  r.summary["dropped_multiplier"] = dropped_multiplier;
+  r.summary["dropped_multiplier_significant"] =
+      dropped_multiplier >= kMeshModeFraction * std::abs(es.eigenvalues()[modes[0]]);
   r.summary["confidence"] = confidence;
   r.summary["eigen_moduli"] = geo.multiplier_abs;
   r.summary["input_vector"] = std::vector<double>(bh.data(), bh.data() + bh.size());
