@@ -44,7 +44,11 @@
 // 3-D chain (compass gait, height sd 2.5 mm; mesh / mesh_minor / Q):
 //   Q = 11:  31/9 44.09   41/7 42.54   51/5 43.05   51/7 42.65   51/9 42.23   51/11 42.44
 //   Q = 15:  51/7 41.95   51/9 41.54        Q = 21:  41/9 42.16 (273 s, 4.7 GB on 2 cores)
-// so at Q >= 15 it lies inside the 32000-walk interval, from 41 nodes on the dominant axes and 7 on
+// At height sd 5 mm (Monte Carlo 9.47 [9.33, 9.61], 8000 walks) neither chain is inside: the 2-D one
+// gives 9.15 (51 nodes, Q = 21), the 3-D one 8.04 / 8.64 / 8.93 at 21 / 31 / 41 dominant nodes (7, 7,
+// 9 minor; Q = 11, 11, 15), not yet converged in the mesh; the projected Monte Carlos give 9.31 and
+// 9.32 (2-D, 3-D; 8000 walks, -1.7%: at this roughness the 3-D reduction is not exact either).
+// At 2.5 mm, at Q >= 15 it lies inside the 32000-walk interval, from 41 nodes on the dominant axes and 7 on
 // the third; the minor axis converges unevenly (5 to 11 nodes: 43.05, 42.65, 42.23, 42.44), 31
 // dominant nodes are too few. Its Q error is about the walker's own: a Monte Carlo on the chain's
 // 11 terrain heights (each draw replaced by its bin's node, a local experiment) lives 0.77 steps
