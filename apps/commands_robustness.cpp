@@ -65,7 +65,7 @@ void print_text(const MeasureResult& r) {
   } else if (r.measure == "mfpt") {
     if (s.value("dropped_multiplier_significant", false))
       std::printf("note: the chain's mesh (%d coordinates) leaves out a mode with multiplier %.3g, which a step "
-                  "remembers; its reduction is then not exact (compass gait on 2 coordinates: +3.3%%). Set "
+                  "remembers; its reduction is then not exact (README: the compass gait). Set "
                   "robustness.mfpt.mesh_dims to span it (3 coordinates at most)\n",
                   s["mesh_dims"].get<int>(), s["dropped_multiplier"].get<double>());
     for (const json& e : s["results"]) {

@@ -451,6 +451,17 @@ TEST(Measures, BasinSliceContainsTheCycleAndLosesFarCorners) {
   EXPECT_GT(fell, 0);
 }
 
+// A config for the first-passage time on random ground of height sd, with a small chain (mesh nodes
+// per axis, terrain nodes) and that many Monte Carlo walks.
+Config mfpt_config(const std::string& file, double sd, double mesh, double nodes, double samples) {
+  Config c = data(file);
+  c.set_value("disturbance.terrain.height_sd", sd);
+  c.set_value("robustness.mfpt.mesh", mesh);
+  c.set_value("robustness.mfpt.terrain_nodes", nodes);
+  c.set_value("robustness.mfpt.samples", samples);
+  return c;
+}
+
 // Byl & Tedrake's metastability, two ways, at the chain's defaults (image reduction, cubic weights,
 // 51 mesh nodes per axis, 21 terrain nodes): on the simplest walker the chain (27.45 steps) is inside
 // the interval of 4000 walks (26.93 [26.25, 27.61]); src/robustness/mfpt.cpp lists its convergence
@@ -479,11 +490,7 @@ TEST(Measures, MeanFirstPassageTimeMarkovChainAgreesWithMonteCarlo) {
 // walk on, and most of the chain's walks end there (0.74 at the defaults: chain 11.5 steps against
 // the Monte Carlo's 586), which the summary reports (and the command prints as a warning).
 TEST(Measures, MfptChainReportsWhereItsStandInsFall) {
-  Config c = data("controlled_spline.yaml");
-  c.set_value("disturbance.terrain.height_sd", 0.01);
-  c.set_value("robustness.mfpt.mesh", 15.0);
-  c.set_value("robustness.mfpt.terrain_nodes", 5.0);
-  c.set_value("robustness.mfpt.samples", 20.0);
+  Config c = mfpt_config("controlled_spline.yaml", 0.01, 15.0, 5.0, 20.0);
   c.set_value("robustness.mfpt.max_steps", 200.0);
   const json e = run_measure("mfpt", c, threads(2)).summary["results"][0];
   const double p = e["markov_stand_in_end_probability"].get<double>();
@@ -498,11 +505,7 @@ TEST(Measures, MfptChainReportsWhereItsStandInsFall) {
 // the structural zero. A dimension the modes cannot fill (one coordinate of a complex pair) is an
 // error that names the key.
 TEST(Measures, MfptMeshSpansTheModesAStepRemembers) {
-  Config c = data("compass_gait.yaml");
-  c.set_value("disturbance.terrain.height_sd", 0.004);
-  c.set_value("robustness.mfpt.mesh", 7.0);
-  c.set_value("robustness.mfpt.terrain_nodes", 3.0);
-  c.set_value("robustness.mfpt.samples", 10.0);
+  Config c = mfpt_config("compass_gait.yaml", 0.004, 7.0, 3.0, 10.0);
   c.set_value("robustness.mfpt.max_steps", 50.0);
   const json two = run_measure("mfpt", c, threads(2)).summary;
   const std::vector<double> moduli = two["eigen_moduli"].get<std::vector<double>>();
@@ -539,12 +542,8 @@ TEST(Measures, MfptMeshSpansTheModesAStepRemembers) {
 // heights walks, one just outside falls (the bisection's resolution is 1e-3 sd). Rough enough
 // ground that the cycle's own step falls within the search (8 sd): about -0.30 m and +0.08 m.
 TEST(Measures, MfptFallThresholdsBracketTheFall) {
-  Config c = data("compass_gait.yaml");
   const double sd = 0.05;
-  c.set_value("disturbance.terrain.height_sd", sd);
-  c.set_value("robustness.mfpt.mesh", 7.0);
-  c.set_value("robustness.mfpt.terrain_nodes", 5.0);
-  c.set_value("robustness.mfpt.samples", 10.0);
+  Config c = mfpt_config("compass_gait.yaml", sd, 7.0, 5.0, 10.0);
   c.set_value("robustness.mfpt.max_steps", 100.0);
   c.set_value("robustness.mfpt.fall_probability", std::string("thresholds"));
   const MeasureResult r = run_measure("mfpt", c, threads(2));
@@ -571,11 +570,7 @@ TEST(Measures, MfptFallThresholdsBracketTheFall) {
 // The chance that the chain's walk ends at the mesh's edge: a probability (linear weights keep the
 // chain stochastic), nearly 1 for a mesh half a standard deviation wide, and smaller for a wide one.
 TEST(Measures, MfptMeshExitProbability) {
-  Config c = data("compass_gait.yaml");
-  c.set_value("disturbance.terrain.height_sd", 0.004);
-  c.set_value("robustness.mfpt.mesh", 15.0);
-  c.set_value("robustness.mfpt.terrain_nodes", 5.0);
-  c.set_value("robustness.mfpt.samples", 10.0);
+  Config c = mfpt_config("compass_gait.yaml", 0.004, 15.0, 5.0, 10.0);
   auto exit_probability = [&](double sigmas) {
     c.set_value("robustness.mfpt.mesh_sigmas", sigmas);
     return run_measure("mfpt", c, threads(2)).summary["results"][0]["markov_exit_probability"].get<double>();
@@ -593,11 +588,7 @@ TEST(Measures, MfptMeshExitProbability) {
 // walker the projected walks agree with the Monte Carlo (the image reduction, measured with 4000
 // walks: 26.77 against 26.93 [26.25, 27.61]; see src/robustness/mfpt.cpp).
 TEST(Measures, MfptProjectedMonteCarlo) {
-  Config c = data("compass_gait.yaml");
-  c.set_value("disturbance.terrain.height_sd", 0.004);
-  c.set_value("robustness.mfpt.mesh", 15.0);
-  c.set_value("robustness.mfpt.terrain_nodes", 5.0);
-  c.set_value("robustness.mfpt.samples", 100.0);
+  Config c = mfpt_config("compass_gait.yaml", 0.004, 15.0, 5.0, 100.0);
   c.set_value("robustness.mfpt.projected_samples", 100.0);
   c.set_value("robustness.mfpt.max_steps", 1.0);
   {
@@ -630,11 +621,7 @@ TEST(Measures, MfptProjectedMonteCarlo) {
 // The interpolation only changes the chain built from the sweeps: a cubic run reuses the journaled
 // sweeps of a linear one and changes the chain's figure alone.
 TEST(Measures, MfptInterpolationReusesTheSweeps) {
-  Config c = data("compass_gait.yaml");
-  c.set_value("disturbance.terrain.height_sd", 0.004);
-  c.set_value("robustness.mfpt.mesh", 15.0);
-  c.set_value("robustness.mfpt.terrain_nodes", 5.0);
-  c.set_value("robustness.mfpt.samples", 20.0);
+  Config c = mfpt_config("compass_gait.yaml", 0.004, 15.0, 5.0, 20.0);
   const std::string dir = temp_dir("mfpt_interp");
   SweepOptions o = threads(2);
   o.journal = dir + "/mfpt";

@@ -352,8 +352,8 @@ constexpr double kThresholdResolution = 1e-3;  // bisection stops at this width 
 
 struct MeshGeometry {
   int d = 1;
-  int n[3] = {61, 1, 1};          // nodes per axis (1 beyond d)
-  long stride[3] = {1, 61, 61};   // node index = sum of axis index x stride
+  int n[3] = {1, 1, 1};        // nodes per axis (1 beyond d); set_axes, after d
+  long stride[3] = {1, 1, 1};  // node index = sum of axis index x stride
   Eigen::MatrixXd V;           // N x d: the mesh directions
   Eigen::MatrixXd R;           // d x N: mesh coordinates of a state offset (spectral projection)
   std::vector<double> half;    // mesh half-widths per dimension
@@ -866,7 +866,8 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       for (long i = 0; i < states; ++i) no_state[i] = built.records[i].contains("x") ? 0.0 : 1.0;
       Eigen::VectorXd into_no_state = Eigen::VectorXd::Zero(states);  // one step's probability of walking into one
       Eigen::SparseMatrix<double, Eigen::RowMajor> M(states, states);
-      M.reserve(Eigen::Index(std::min<double>(double(states) * Q * 16.0, 2e8)));
+      // a hint: Q end states a row, each spread over (cubic ? 4 : 2)^d nodes before merging
+      M.reserve(Eigen::Index(std::min(double(states) * Q * std::pow(cubic ? 4.0 : 2.0, geo.d), 2e8)));
       std::vector<std::pair<long, double>> row;  // (column, T entry) of the row being assembled
       long rows_done = 0;
       auto close_rows = [&](long upto) {  // rows [rows_done, upto) are complete; the buffer is the last one's
