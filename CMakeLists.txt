@@ -44,6 +44,7 @@ add_library(stridemap
   src/robustness/measures.cpp
   src/robustness/gsn.cpp
   src/robustness/mfpt.cpp
+  src/robustness/mfpt_sampled.cpp
   src/robustness/along.cpp
   src/diagrams/diagrams.cpp
   src/diagrams/bifurcation_curves.cpp

@@ -499,6 +499,58 @@ TEST(Measures, MfptChainReportsWhereItsStandInsFall) {
   EXPECT_LT(e["markov"].get<double>(), e["ci"][0].get<double>()) << e.dump();  // and it is far off
 }
 
+// The chain on sampled true states (robustness.mfpt.chain = sampled) with the bins' fixed heights
+// (terrain_sampling = nodes) is the chain of a walker on that 21-valued terrain, whose exact figure is
+// the Monte Carlo on the same terrain (mc_terrain = nodes, each draw replaced by its bin's node): on
+// the simplest walker (3e-4) the chain gives 27.56 steps, the Monte Carlo on the nodes 27.72 [27.03,
+// 28.42] (4000 walks). Every snap moves the next state by at most the spacing, and the chain's walks
+// end at the walker's falls, not at the edge of its sampled states.
+TEST(Measures, MfptSampledChainAgreesWithTheMonteCarloOnItsTerrain) {
+  Config c = data("simplest_walker.yaml");
+  c.set_value("disturbance.terrain.height_sd", 3e-4);
+  c.set_value("robustness.mfpt.chain", std::string("sampled"));
+  c.set_value("robustness.mfpt.terrain_sampling", std::string("nodes"));
+  c.set_value("robustness.mfpt.mc_terrain", std::string("nodes"));
+  c.set_value("robustness.mfpt.samples", 4000.0);
+  c.set_value("robustness.mfpt.max_steps", 5000.0);
+  const MeasureResult r = run_measure("mfpt", c, threads(2));
+  EXPECT_EQ(r.summary["chain"].get<std::string>(), "sampled");
+  const json& e = r.summary["results"][0];
+  EXPECT_EQ(e["mc_censored"].get<long>(), 0) << e.dump();
+  EXPECT_TRUE(e["markov_within_ci"].get<bool>()) << e.dump();
+  EXPECT_FALSE(e["sampled_budget_reached"].get<bool>());
+  EXPECT_GT(e["markov_states"].get<long>(), 1000);
+  EXPECT_LE(e["sampled_snap_max"].get<double>(), c.number("robustness.mfpt.spacing"));
+  EXPECT_LT(e["markov_exit_probability"].get<double>(), 0.1) << e.dump();
+  EXPECT_GE(e["markov_exit_probability"].get<double>(), 0.0);
+}
+
+// The sampled chain's nodes come from a breadth-first exploration, one sweep per generation: the
+// same figure for any thread count, and a run stopped anywhere (as a kill would) and started again
+// ends with the uninterrupted run's output.
+TEST(Measures, MfptSampledChainIsDeterministicAndResumes) {
+  Config c = mfpt_config("compass_gait.yaml", 0.004, 7.0, 7.0, 20.0);
+  c.set_value("robustness.mfpt.chain", std::string("sampled"));
+  c.set_value("robustness.mfpt.spacing", 0.5);
+  c.set_value("robustness.mfpt.max_steps", 200.0);
+  const MeasureResult one = run_measure("mfpt", c, threads(1)), two = run_measure("mfpt", c, threads(2));
+  const json& e = two.summary["results"][0];
+  ASSERT_TRUE(e.contains("markov")) << e.dump();
+  EXPECT_GT(e["sampled_generations"].get<long>(), 2);
+  EXPECT_EQ(one.summary["results"].dump(), two.summary["results"].dump());
+  const std::string dir = temp_dir("mfpt_sampled_resume");
+  SweepOptions o = threads(2);
+  o.journal = dir + "/mfpt";
+  o.stop_after = 40;
+  MeasureResult part = run_measure("mfpt", c, o);
+  int runs = 1;
+  for (; !part.complete && runs < 500; ++runs) part = run_measure("mfpt", c, o);
+  EXPECT_GT(runs, 2);  // it was stopped, more than once
+  ASSERT_TRUE(part.complete);
+  EXPECT_EQ(part.summary["results"].dump(), two.summary["results"].dump());
+  EXPECT_EQ(dump_records(part), dump_records(two));
+}
+
 // The chain's mesh spans the modes robustness.mfpt.mesh_dims asks for, by modulus, and reports the
 // largest multiplier it leaves out: the compass gait's complex pair leaves its 0.13 (a step remembers
 // it: the 2-D reduction is 3.3% high, measured in src/robustness/mfpt.cpp), the 3-D mesh leaves only

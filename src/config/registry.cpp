@@ -161,6 +161,30 @@ const std::vector<ParamSpec>& parameter_table() {
         integer("robustness.mfpt.samples", 400, 2, 1e8, "mfpt: Monte Carlo walks per roughness"),
         integer("robustness.mfpt.max_steps", 20000, 1, 1e9, "mfpt: a Monte Carlo walk still walking is censored here"),
         num("robustness.mfpt.confidence", "-", 0.95, 0.5, 0.9999, "mfpt: confidence level of the Monte Carlo interval"),
+        str("robustness.mfpt.chain", "mesh", {"mesh", "sampled"},
+            "mfpt: the Markov chain's states: a mesh over the cycle's slowest modes (stand-ins on its plane), or "
+            "sampled true post-impact states, each step exact and its end state snapped to the nearest one "
+            "(robustness.mfpt.spacing)"),
+        num("robustness.mfpt.radius", "-", 100.0, 0.5, 1e6,
+            "mfpt, chain sampled: end states further from the cycle than this (in standard deviations of the "
+            "linearised stationary spread, each direction's variance floored at 1% of the largest) do not become nodes"),
+        num("robustness.mfpt.spacing", "-", 0.15, 1e-3, 10,
+            "mfpt, chain sampled: node spacing, in standard deviations of the next state's linearised spread "
+            "(a snap to a node moves the next state by at most this much)"),
+        num("robustness.mfpt.spacing_own_weight", "-", 0.3, 0.0, 10,
+            "mfpt, chain sampled: weight of the state's own deviation in the snapping metric, beside the next "
+            "state's (the directions a step forgets at first order still act at second order)"),
+        str("robustness.mfpt.terrain_sampling", "stratified", {"stratified", "nodes"},
+            "mfpt, chain sampled: each node's landing heights: one drawn in each of the robustness.mfpt.terrain_nodes "
+            "equal-probability bins from the node's own random stream (the true distribution, tails included), or the "
+            "bins' fixed nodes (robustness.mfpt.node_placement; a chain on Q-valued terrain)"),
+        str("robustness.mfpt.mc_terrain", "continuous", {"continuous", "nodes"},
+            "mfpt: the Monte Carlo's landing heights: drawn from the terrain distribution, or each draw replaced by "
+            "its bin's terrain node (the chain's own terrain, same streams: separates the chain's discretisation "
+            "from the terrain's)"),
+        integer("robustness.mfpt.max_nodes", 200000, 1, 1e8,
+                "mfpt, chain sampled: most nodes; end states left further than the spacing from every node end "
+                "the chain's walk (markov_exit_probability)"),
         integer("robustness.mfpt.mesh_dims", 0, 0, 3,
                 "mfpt: Markov mesh dimension: the coordinates of the modes it spans, by modulus (a real multiplier: "
                 "one, a complex pair: two); 0: the dominant mode's. Spanning every mode a step remembers makes "

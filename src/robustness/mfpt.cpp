@@ -7,7 +7,8 @@
 // it is the geometric maximum-likelihood estimate C / F (C steps walked in all, F falls), the interval
 // from Wilson-Hilferty bounds on F (exact enough for F >= 5).
 //
-// Markov chain: the one-step map x_{k+1} = P(x_k, h_k) on post-impact states (biped3d: mirrored to
+// Markov chain (robustness.mfpt.chain = mesh, the default; chain = sampled: nodes that are true
+// states, mfpt_sampled.cpp): the one-step map x_{k+1} = P(x_k, h_k) on post-impact states (biped3d: mirrored to
 // the starting side, which needs a symmetric gait), h_k the landing height of step k drawn
 // independently each step. A post-impact state after uneven ground is off the flat-ground section
 // (by a component proportional to h), so the chain state remembers the last terrain node:
@@ -205,11 +206,10 @@
 #include <map>
 
 #include "measure_common.hpp"
+#include "mfpt_sampled.hpp"
 #include "stridemap/returnmap/return_map.hpp"
 
 namespace stridemap::robustness_detail {
-
-namespace {
 
 // Inverse of the standard normal CDF (Acklam's rational approximation, relative error < 1.2e-9).
 double normal_quantile(double p) {
@@ -232,6 +232,8 @@ double normal_quantile(double p) {
   return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
          (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
 }
+
+namespace {
 
 // Terrain nodes of the Markov chain: Q equal-probability bins, each with its probability, its edges
 // (standard units; normal: -inf and +inf outside) and the height h that represents it:
@@ -499,6 +501,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   const bool thresholds = config.string("robustness.mfpt.fall_probability") == "thresholds";
   const std::string placement = config.string("robustness.mfpt.node_placement");
   const bool image = config.string("robustness.mfpt.reduction") == "image";
+  const bool sampled = config.string("robustness.mfpt.chain") == "sampled";
   // the sweeps do not depend on the interpolation (only the chain built from them does): a journal of
   // the other interpolation's run is reused
   Config sweeps_config = config;
@@ -666,7 +669,8 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
         return true;
       };
     };
-    const SweepResult built = run_sweep(
+    SweepResult built;
+    if (!sampled) built = run_sweep(
         states,
         [step_task, g, xs, hq, Q]() -> SampleTask {
           auto step = step_task();
@@ -749,22 +753,60 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
           },
           stage_options(base, "mfpt", std::string("markov_thresholds_") + tag, sweeps_config, cut_extra));
     }
-    const bool markov_complete = built.complete && steps.complete && (!thresholds || cuts.complete);
+    SampledChainResult sc;
+    if (sampled) {
+      SampledChainSetup su;
+      su.xs = xs;
+      su.side = side;
+      su.biped = biped;
+      su.A = A;
+      su.bh = bh;
+      su.sd = sd;
+      su.h = hq;
+      su.p = tn.p;
+      su.spacing = config.number("robustness.mfpt.spacing");
+      su.off_weight = config.number("robustness.mfpt.spacing_own_weight");
+      su.radius = config.number("robustness.mfpt.radius");
+      su.max_nodes = config.integer("robustness.mfpt.max_nodes");
+      su.tag = tag;
+      su.stratified = config.string("robustness.mfpt.terrain_sampling") == "stratified";
+      su.uniform = c.spec.terrain_uniform;
+      su.seed = c.spec.seed;
+      sc = sampled_chain(config, sweeps_config, base, su);
+    }
+    const bool markov_complete =
+        sampled ? sc.complete : built.complete && steps.complete && (!thresholds || cuts.complete);
     // Monte Carlo
     const long steps_cap = max_steps;
     const Context cc = c;
+    // robustness.mfpt.mc_terrain = nodes: each drawn height replaced by its bin's terrain node (the
+    // chain's terrain; the same streams), so that chain and Monte Carlo differ by the chain's own
+    // discretisation only, and the two Monte Carlos by the terrain's
+    const bool mc_on_nodes = config.string("robustness.mfpt.mc_terrain") == "nodes";
     const SweepResult mc = run_sweep(
         samples,
-        [config, cc, spec, steps_cap]() -> SampleTask {
+        [config, cc, spec, steps_cap, mc_on_nodes, hq, sd, uniform]() -> SampleTask {
           std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
-          return [w, cc, spec, steps_cap](long i) {
+          return [w, cc, spec, steps_cap, mc_on_nodes, hq, sd, uniform](long i) {
             SampleDisturbances sdist(spec, static_cast<std::uint64_t>(i));
-            const WalkOutcome o = w->walk(cc.ref.x, cc.ref.side, steps_cap, [&](long k) { return &sdist.step(k); });
+            StepDisturbance on_node;
+            auto disturbance = [&](long k) {
+              const StepDisturbance& d = sdist.step(k);
+              if (!mc_on_nodes) return &d;
+              on_node = d;
+              const double u = height_cdf(d.ground_height / sd, uniform);
+              const long bin = std::clamp(static_cast<long>(u * double(hq.size())), 0L, long(hq.size()) - 1);
+              on_node.ground_height = hq[static_cast<size_t>(bin)];
+              return static_cast<const StepDisturbance*>(&on_node);
+            };
+            const WalkOutcome o = w->walk(cc.ref.x, cc.ref.side, steps_cap, disturbance);
             return json{{"sample", i}, {"steps", o.steps_completed}, {"outcome", outcome_name(o.outcome)},
                         {"fell", o.outcome != Outcome::kWalking}};
           };
         },
-        stage_options(base, "mfpt", std::string("mc_") + tag, sweeps_config, {{"roughness", sd}, {"max_steps", steps_cap}}));
+        stage_options(base, "mfpt", std::string("mc_") + tag, sweeps_config,
+                      mc_on_nodes ? json{{"roughness", sd}, {"max_steps", steps_cap}, {"terrain_nodes", hq}}
+                                  : json{{"roughness", sd}, {"max_steps", steps_cap}}));
     // Projected Monte Carlo (robustness.mfpt.projected_samples walks, the same random streams as the
     // first ones of the Monte Carlo): the chain without its discretisation. As in the chain, the
     // walk's state x_k = P(y_{k-1}, h_{k-1}) is a true post-impact state from a stand-in y_{k-1} on
@@ -838,9 +880,10 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
                         {{"roughness", sd}, {"max_steps", steps_cap}}));
     }
     r.complete = r.complete && markov_complete && mc.complete && (projected_samples == 0 || pmc.complete);
-    r.computed += built.computed + steps.computed + cuts.computed + mc.computed + pmc.computed;
-    r.resumed += built.resumed + steps.resumed + cuts.resumed + mc.resumed + pmc.resumed;
+    r.computed += built.computed + steps.computed + cuts.computed + mc.computed + pmc.computed + sc.computed;
+    r.resumed += built.resumed + steps.resumed + cuts.resumed + mc.resumed + pmc.resumed + sc.resumed;
     json entry = {{"roughness", sd}};
+    if (sampled && markov_complete) entry.update(sc.entry);
     if (projected_samples > 0 && pmc.complete) {
       long F = 0, C = 0, fb = 0;
       std::map<std::string, long> how;
@@ -855,7 +898,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       entry["projected_mc_outcomes"] = how;
       if (image) entry["projected_mc_image_fallback_steps"] = fb;  // steps whose image stand-in was not found
     }
-    if (markov_complete) {
+    if (markov_complete && !sampled) {
       // State (node, qp) stands for x(node, qp); a step from it with terrain node q walks (stage 2)
       // or falls, and its result goes to the chain state (s', q) of the reduction (image or spectral,
       // top of the file), spread over the neighbouring nodes by the interpolation's weights (outside
@@ -1170,6 +1213,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   r.summary["mesh"] = geo.n[0];
   if (geo.d > dominant_dims) r.summary["mesh_minor"] = n_minor;
   r.summary["terrain_nodes"] = Q;
+  r.summary["chain"] = sampled ? "sampled" : "mesh";
   r.summary["dropped_multiplier"] = dropped_multiplier;
   r.summary["dropped_multiplier_significant"] =
       dropped_multiplier >= kMeshModeFraction * std::abs(es.eigenvalues()[modes[0]]);

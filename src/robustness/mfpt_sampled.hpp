@@ -1,0 +1,44 @@
+// The Markov chain of the mean first-passage time on sampled states (robustness.mfpt.chain =
+// sampled; see mfpt_sampled.cpp). Not installed: used by mfpt.cpp only.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "measure_common.hpp"
+
+namespace stridemap::robustness_detail {
+
+struct SampledChainSetup {
+  Eigen::VectorXd xs;          // the cycle's post-impact state (the start, node 0)
+  int side = 1;
+  bool biped = false;          // mirror the end state to the starting side
+  Eigen::MatrixXd A;           // dP/dx at the cycle
+  Eigen::VectorXd bh;          // dP/dh at the cycle (landing height)
+  double sd = 0.0;             // terrain height standard deviation
+  std::vector<double> h, p;    // terrain nodes and their probabilities
+  double spacing = 0.15;       // robustness.mfpt.spacing
+  double off_weight = 0.3;     // robustness.mfpt.spacing_own_weight
+  double radius = 100.0;       // robustness.mfpt.radius
+  long max_nodes = 100000;     // robustness.mfpt.max_nodes
+  std::string tag;             // the roughness's tag in the journals' names
+  bool stratified = true;      // robustness.mfpt.terrain_sampling: each node's own heights, one per bin
+  bool uniform = false;        // terrain heights uniform (else normal)
+  std::uint64_t seed = 1;      // disturbance.seed
+};
+
+// Inverse of the standard normal CDF (mfpt.cpp).
+double normal_quantile(double p);
+
+struct SampledChainResult {
+  bool complete = false;       // false: a stage stopped before its end (stop_after, other ranks)
+  long computed = 0, resumed = 0;
+  json entry;                  // markov, markov_states, markov_exit_probability, ...
+};
+
+SampledChainResult sampled_chain(const Config& config, const Config& sweeps_config, const SweepOptions& base,
+                                 const SampledChainSetup& setup);
+
+}  // namespace stridemap::robustness_detail
