@@ -499,8 +499,8 @@ TEST(Measures, MfptChainReportsWhereItsStandInsFall) {
   EXPECT_LT(e["markov"].get<double>(), e["ci"][0].get<double>()) << e.dump();  // and it is far off
 }
 
-// The chain on sampled true states (robustness.mfpt.chain = sampled) with the bins' fixed heights
-// (terrain_sampling = nodes) is the chain of a walker on that 21-valued terrain, whose exact figure is
+// The chain on sampled true states (robustness.mfpt.chain = sampled) is the chain of a walker on its
+// 21-valued terrain (the terrain nodes), whose exact figure is
 // the Monte Carlo on the same terrain (mc_terrain = nodes, each draw replaced by its bin's node): on
 // the simplest walker (3e-4) the chain gives 27.56 steps, the Monte Carlo on the nodes 27.72 [27.03,
 // 28.42] (4000 walks). Every snap moves the next state by at most the spacing, and the chain's walks
@@ -509,7 +509,6 @@ TEST(Measures, MfptSampledChainAgreesWithTheMonteCarloOnItsTerrain) {
   Config c = data("simplest_walker.yaml");
   c.set_value("disturbance.terrain.height_sd", 3e-4);
   c.set_value("robustness.mfpt.chain", std::string("sampled"));
-  c.set_value("robustness.mfpt.terrain_sampling", std::string("nodes"));
   c.set_value("robustness.mfpt.mc_terrain", std::string("nodes"));
   c.set_value("robustness.mfpt.samples", 4000.0);
   c.set_value("robustness.mfpt.max_steps", 5000.0);
@@ -523,6 +522,43 @@ TEST(Measures, MfptSampledChainAgreesWithTheMonteCarloOnItsTerrain) {
   EXPECT_LE(e["sampled_snap_max"].get<double>(), c.number("robustness.mfpt.spacing"));
   EXPECT_LT(e["markov_exit_probability"].get<double>(), 0.1) << e.dump();
   EXPECT_GE(e["markov_exit_probability"].get<double>(), 0.0);
+}
+
+// Split tails (terrain_bins = split_tails): each outer equal-probability bin of 21 cut into 4, out to
+// 4 sd and beyond: 27 nodes whose probabilities add up to 1 and whose variance is the terrain's, the
+// outermost beyond 4 sd (the equal-probability outer node lies at about 2.1 sd). The mesh chain, whose
+// states index 21 nodes, refuses them, naming the key.
+TEST(Measures, MfptSplitTailsReachTheTails) {
+  const double sd = 0.004;
+  Config c = mfpt_config("compass_gait.yaml", sd, 7.0, 21.0, 10.0);
+  c.set_value("robustness.mfpt.chain", std::string("sampled"));
+  c.set_value("robustness.mfpt.spacing", 1.0);
+  c.set_value("robustness.mfpt.max_steps", 100.0);
+  c.set_value("robustness.mfpt.terrain_bins", std::string("split_tails"));
+  const json e = run_measure("mfpt", c, threads(2)).summary["results"][0];
+  const std::vector<double> h = e["terrain_heights"].get<std::vector<double>>();
+  const std::vector<double> p = e["terrain_probabilities"].get<std::vector<double>>();
+  ASSERT_EQ(h.size(), 27u);
+  ASSERT_EQ(p.size(), 27u);
+  double total = 0.0, mean = 0.0, second = 0.0;
+  for (size_t q = 0; q < h.size(); ++q) {
+    total += p[q];
+    mean += p[q] * h[q];
+    second += p[q] * h[q] * h[q];
+    if (q > 0) EXPECT_GT(h[q], h[q - 1]);
+  }
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  EXPECT_NEAR(mean, 0.0, 1e-12 * sd);
+  EXPECT_NEAR(std::sqrt(second), sd, 1e-12 * sd);
+  EXPECT_GT(h.back(), 4.0 * sd);
+  EXPECT_LT(h.front(), -4.0 * sd);
+  c.set_value("robustness.mfpt.chain", std::string("mesh"));
+  try {
+    run_measure("mfpt", c, threads(2));
+    ADD_FAILURE() << "the mesh chain took split tails";
+  } catch (const ConfigError& err) {
+    EXPECT_NE(std::string(err.what()).find("robustness.mfpt.terrain_bins"), std::string::npos) << err.what();
+  }
 }
 
 // The sampled chain's nodes come from a breadth-first exploration, one sweep per generation: the

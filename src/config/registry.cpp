@@ -174,10 +174,6 @@ const std::vector<ParamSpec>& parameter_table() {
         num("robustness.mfpt.spacing_own_weight", "-", 0.3, 0.0, 10,
             "mfpt, chain sampled: weight of the state's own deviation in the snapping metric, beside the next "
             "state's (the directions a step forgets at first order still act at second order)"),
-        str("robustness.mfpt.terrain_sampling", "stratified", {"stratified", "nodes"},
-            "mfpt, chain sampled: each node's landing heights: one drawn in each of the robustness.mfpt.terrain_nodes "
-            "equal-probability bins from the node's own random stream (the true distribution, tails included), or the "
-            "bins' fixed nodes (robustness.mfpt.node_placement; a chain on Q-valued terrain)"),
         str("robustness.mfpt.mc_terrain", "continuous", {"continuous", "nodes"},
             "mfpt: the Monte Carlo's landing heights: drawn from the terrain distribution, or each draw replaced by "
             "its bin's terrain node (the chain's own terrain, same streams: separates the chain's discretisation "
@@ -200,6 +196,15 @@ const std::vector<ParamSpec>& parameter_table() {
         integer("robustness.mfpt.terrain_nodes", 21, 2, 1001,
             "mfpt: equal-probability bins (represented as robustness.mfpt.node_placement says) that discretise "
             "the terrain in the Markov chain (its error falls as 1/Q: about 30/Q steps on both walkers measured)"),
+        integer("robustness.mfpt.terrain_tail_bins", 4, 2, 100,
+                "mfpt, terrain_bins split_tails: bins each outer equal-probability bin is cut into (equal widths out to "
+                "robustness.mfpt.terrain_tail_sd, then the rest of the tail)"),
+        str("robustness.mfpt.terrain_bins", "equal_probability", {"equal_probability", "split_tails"},
+            "mfpt: the chain's terrain bins: Q of equal probability, or (normal heights, chain sampled) those with each "
+            "outer bin cut into robustness.mfpt.terrain_tail_bins, each with its probability (represents the tails that "
+            "equal-probability bins cut off at about 2 sd: the paper's controlled gait falls from them)"),
+        num("robustness.mfpt.terrain_tail_sd", "-", 4.0, 0.5, 20,
+            "mfpt, terrain_bins split_tails: the split outer bins reach out to this many standard deviations, the last one beyond"),
         str("robustness.mfpt.interpolation", "cubic", {"linear", "cubic"},
             "mfpt: how the Markov chain spreads a step's end state over the mesh: (bi)linear weights (a "
             "probability, but adds spread), or cubic convolution (Keys, exact for quadratics; weights may be negative)"),

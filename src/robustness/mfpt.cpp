@@ -244,7 +244,14 @@ struct TerrainNodes {
   std::vector<double> h, p, edges;
 };
 
-TerrainNodes terrain_nodes(double sd, bool uniform, int Q, const std::string& placement) {
+// robustness.mfpt.terrain_bins = split_tails (normal heights): each outer bin cut into split_tails
+// bins, of equal width from its inner edge out to +- tail sd and the rest of the tail beyond, each
+// with its own probability: the tails that equal-probability bins cut off at about 2 sd (21 bins)
+// represented. Measured by the Monte Carlo on the nodes against the one on the true terrain (same
+// streams): the paper's controlled gait (1 cm) walks 970 steps on 21 equal-probability nodes, 627 on
+// those split (4 per tail, 27 nodes), 601 on 41 split, 586 [530, 642] on the true terrain.
+TerrainNodes terrain_nodes(double sd, bool uniform, int Q, const std::string& placement, int split_tails = 1,
+                           double tail = 4.0) {
   TerrainNodes t;
   t.h.resize(static_cast<size_t>(Q));
   t.p.assign(static_cast<size_t>(Q), 1.0 / Q);
@@ -256,16 +263,34 @@ TerrainNodes terrain_nodes(double sd, bool uniform, int Q, const std::string& pl
     return c <= 0.0 ? -INFINITY : c >= 1.0 ? INFINITY : normal_quantile(c);
   };
   for (int q = 0; q <= Q; ++q) t.edges[q] = quantile(double(q) / Q);
+  const bool split = split_tails > 1 && !uniform && Q >= 3;
+  if (split) {
+    // each outer equal-probability bin cut into split_tails: equal widths from its inner edge out to
+    // +- tail sd, and the rest of the tail beyond
+    const double inner = t.edges[Q - 1];
+    std::vector<double> e;
+    e.push_back(-INFINITY);
+    for (int k = split_tails - 1; k >= 1; --k) e.push_back(-(inner + (tail - inner) * double(k) / double(split_tails - 1)));
+    for (int q = 1; q < Q; ++q) e.push_back(t.edges[q]);
+    for (int k = 1; k <= split_tails - 1; ++k) e.push_back(inner + (tail - inner) * double(k) / double(split_tails - 1));
+    e.push_back(INFINITY);
+    t.edges = e;
+    Q = int(e.size()) - 1;
+    t.h.assign(size_t(Q), 0.0);
+    t.p.assign(size_t(Q), 0.0);
+  }
   for (int q = 0; q < Q; ++q) {
     if (uniform) {
       t.h[q] = std::sqrt(3.0) * sd * (2.0 * (q + 0.5) / Q - 1.0);  // bins of a uniform: midpoints are the means
       continue;
     }
-    t.h[q] = sd * (pdf(t.edges[q]) - pdf(t.edges[q + 1])) * Q;  // E[z | bin] = (pdf(za) - pdf(zb)) / (1 / Q)
+    if (split)
+      t.p[q] = 0.5 * (std::erfc(-t.edges[q + 1] / std::sqrt(2.0)) - std::erfc(-t.edges[q] / std::sqrt(2.0)));
+    t.h[q] = sd * (pdf(t.edges[q]) - pdf(t.edges[q + 1])) / t.p[q];  // E[z | bin] = (pdf(za) - pdf(zb)) / P(bin)
   }
   if (placement == "variance_matched") {
     double m2 = 0.0;
-    for (double v : t.h) m2 += v * v / Q;
+    for (int q = 0; q < Q; ++q) m2 += t.h[q] * t.h[q] * t.p[q];
     for (double& v : t.h) v *= sd / std::sqrt(m2);
   }
   return t;
@@ -502,12 +527,20 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   const std::string placement = config.string("robustness.mfpt.node_placement");
   const bool image = config.string("robustness.mfpt.reduction") == "image";
   const bool sampled = config.string("robustness.mfpt.chain") == "sampled";
+  if (!sampled && config.string("robustness.mfpt.terrain_bins") == "split_tails")
+    throw ConfigError("robustness.mfpt.terrain_bins: split_tails adds bins, which the mesh chain's states do not "
+                      "index; use it with robustness.mfpt.chain = sampled");
   // the sweeps do not depend on the interpolation (only the chain built from them does): a journal of
   // the other interpolation's run is reused
   Config sweeps_config = config;
   sweeps_config.erase("robustness.mfpt.interpolation");
   sweeps_config.erase("robustness.mfpt.fall_probability");
   sweeps_config.erase("robustness.mfpt.projected_samples");
+  // nor do the sampled chain's keys touch the other stages (its own stages name them in their
+  // descriptions), nor the Monte Carlo's terrain the chain's (the Monte Carlo's description names it)
+  for (const char* key : {"robustness.mfpt.chain", "robustness.mfpt.spacing", "robustness.mfpt.spacing_own_weight",
+                          "robustness.mfpt.radius", "robustness.mfpt.max_nodes", "robustness.mfpt.mc_terrain"})
+    sweeps_config.erase(key);
 
   // one-step map at the cycle, in the starting side's coordinates
   auto map = make_return_map(config);
@@ -636,7 +669,11 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
     geo.half.assign(static_cast<size_t>(geo.d), 0.0);
     for (int k = 0; k < geo.d; ++k)
       geo.half[k] = (k < dominant_dims || sigmas_minor <= 0.0 ? sigmas : sigmas_minor) * std::sqrt(std::max(Sg(k, k), 1e-300));
-    const TerrainNodes tn = terrain_nodes(sd, c.spec.terrain_uniform, Q, placement);
+    const TerrainNodes tn = terrain_nodes(sd, c.spec.terrain_uniform, Q, placement,
+                                          config.string("robustness.mfpt.terrain_bins") == "split_tails"
+                                              ? static_cast<int>(config.integer("robustness.mfpt.terrain_tail_bins"))
+                                              : 1,
+                                          config.number("robustness.mfpt.terrain_tail_sd"));
     const std::vector<double>& hq = tn.h;
     const long nodes = geo.nodes();
     DisturbanceSpec spec = c.spec;
@@ -769,9 +806,6 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       su.radius = config.number("robustness.mfpt.radius");
       su.max_nodes = config.integer("robustness.mfpt.max_nodes");
       su.tag = tag;
-      su.stratified = config.string("robustness.mfpt.terrain_sampling") == "stratified";
-      su.uniform = c.spec.terrain_uniform;
-      su.seed = c.spec.seed;
       sc = sampled_chain(config, sweeps_config, base, su);
     }
     const bool markov_complete =
@@ -785,17 +819,19 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
     const bool mc_on_nodes = config.string("robustness.mfpt.mc_terrain") == "nodes";
     const SweepResult mc = run_sweep(
         samples,
-        [config, cc, spec, steps_cap, mc_on_nodes, hq, sd, uniform]() -> SampleTask {
+        [config, cc, spec, steps_cap, mc_on_nodes, hq, sd, edges = tn.edges]() -> SampleTask {
           std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
-          return [w, cc, spec, steps_cap, mc_on_nodes, hq, sd, uniform](long i) {
+          return [w, cc, spec, steps_cap, mc_on_nodes, hq, sd, edges](long i) {
             SampleDisturbances sdist(spec, static_cast<std::uint64_t>(i));
             StepDisturbance on_node;
             auto disturbance = [&](long k) {
               const StepDisturbance& d = sdist.step(k);
               if (!mc_on_nodes) return &d;
               on_node = d;
-              const double u = height_cdf(d.ground_height / sd, uniform);
-              const long bin = std::clamp(static_cast<long>(u * double(hq.size())), 0L, long(hq.size()) - 1);
+              // the bin whose edges (standard units) hold the drawn height
+              const long bin = std::clamp(
+                  long(std::upper_bound(edges.begin(), edges.end(), d.ground_height / sd) - edges.begin()) - 1, 0L,
+                  long(hq.size()) - 1);
               on_node.ground_height = hq[static_cast<size_t>(bin)];
               return static_cast<const StepDisturbance*>(&on_node);
             };
@@ -882,7 +918,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
     r.complete = r.complete && markov_complete && mc.complete && (projected_samples == 0 || pmc.complete);
     r.computed += built.computed + steps.computed + cuts.computed + mc.computed + pmc.computed + sc.computed;
     r.resumed += built.resumed + steps.resumed + cuts.resumed + mc.resumed + pmc.resumed + sc.resumed;
-    json entry = {{"roughness", sd}};
+    json entry = {{"roughness", sd}, {"terrain_heights", hq}, {"terrain_probabilities", tn.p}};
     if (sampled && markov_complete) entry.update(sc.entry);
     if (projected_samples > 0 && pmc.complete) {
       long F = 0, C = 0, fb = 0;

@@ -4,19 +4,21 @@
 // metastable rough terrain walking", RSS 2014) for Byl and Tedrake's metastability (IJRR 28(8), 2009).
 //
 // The chain's states are nodes y_j, each a true post-impact state (biped3d: mirrored to the starting
-// side), y_0 the cycle's x*. From a node, a step in each of the Q equal-probability bins of the landing
-// height (probability 1/Q each) falls or walks to x_jq = P(y_j, h_jq) exactly (one simulated step), and
-// the chain goes on from the node nearest x_jq: the walker's own step, with the state it ends in
-// snapped to the nearest node. Nothing is projected and no mesh plane is assumed, so the nodes follow
-// the curved set the walker's states lie on (the paper's controlled gait, whose stand-ins on a flat
-// mesh fall where the true states walk), in as many coordinates as that set has. The chain is
-// non-negative (no interpolation weights). The heights h_jq (robustness.mfpt.terrain_sampling):
-//   stratified (the default): one height drawn in each bin from node j's own random stream (seeded
-//     by the node's index and the bin), so the chain's terrain is the true distribution, tails
-//     included;
-//   nodes: the bins' fixed nodes (robustness.mfpt.node_placement): the chain is then that of a walker
-//     on Q-valued terrain, which robustness.mfpt.mc_terrain = nodes walks by Monte Carlo on the same
-//     streams, so the chain's own error and the terrain's can be told apart.
+// side), y_0 the cycle's x*. From a node, a step with each of the Q terrain nodes h_q (probability
+// p_q; robustness.mfpt.terrain_bins) falls or walks to x_jq = P(y_j, h_q) exactly (one simulated
+// step), and the chain goes on from the node nearest x_jq: the walker's own step, with the state it
+// ends in snapped to the nearest node. Nothing is projected and no mesh plane is assumed, so the nodes
+// follow the curved set the walker's states lie on (the paper's controlled gait, whose stand-ins on a
+// flat mesh fall where the true states walk), in as many coordinates as that set has. The chain is
+// non-negative (no interpolation weights). As the spacing shrinks it tends to the walker on the
+// Q-valued terrain, which robustness.mfpt.mc_terrain = nodes walks by Monte Carlo on the same streams:
+// the chain's own error and the terrain's are told apart. The snaps do not pile up: nearby nodes
+// stepped with the same h_q land near each other (the step contracts), so an end state lies close to
+// earlier ones. Tried and not kept: heights drawn per node within each bin (the true distribution,
+// tails included): the chain did not converge in the spacing (simplest walker 26.01, 26.28, 25.87 at
+// spacing 0.15, 0.11, 0.075 against the Monte Carlo's 26.93 [26.59, 27.27]; compass gait 40.12 at
+// 0.15 against 42.07 [41.49, 42.65]): a node's heights are reused each time a walk returns to it, so
+// the terrain along the chain's walks is not independent, and the snaps are no longer contracted.
 //
 // "Nearest" is in the metric of what the snap changes: a node y instead of x changes the next state by
 // A (y - x) to first order, so the distance is
@@ -37,10 +39,8 @@
 // Expected steps from node j: g_j = sum_q p_q walks_jq (1 + covered_jq g_{nn(jq)}), solved as
 // (I - T) g = b; the chain's figure is g_0.
 //
-// The snap is the chain's error, and it shortens the walks (m is concave about the cycle, so reading it
-// at a node instead of at the end state loses on average); it falls with the spacing. Measured (w =
-// 0.3, radius 100; Monte Carlo on the same streams; "nodes MC": robustness.mfpt.mc_terrain = nodes):
-// see the table in the README (robustness, mean first-passage time).
+// The snap is the chain's error; measured figures (spacing, terrain nodes, the Monte Carlos) are in
+// the README (robustness, the mean first-passage time).
 #include "mfpt_sampled.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
@@ -57,7 +57,6 @@ namespace stridemap::robustness_detail {
 
 namespace {
 
-constexpr std::uint64_t kSampledTerrainStream = 11;  // beside disturbance.hpp's StreamKind values
 constexpr double kSpreadFloor = 1e-2;  // variance floor, relative to the largest (sd: 0.1 of the largest)
 
 // The nodes' metric coordinates (z = W (x - x*), |z - z'| = d(x, x')), as nanoflann's dataset.
@@ -152,20 +151,7 @@ SampledChainResult sampled_chain(const Config& config, const Config& sweeps_conf
   std::vector<std::vector<std::string>> fall_label;
   const int side = su.side;
   const bool biped = su.biped;
-  // the landing height of node j's step in bin q: the bin's node, or (stratified) a height drawn in
-  // the bin from node j's own stream, so that the chain's terrain is the true distribution, tails
-  // included, not Q values (the fixed nodes' error: simplest walker 27.56 / 26.24 at Q = 21 / 41)
   const std::vector<double> hq = su.h;
-  const bool stratified = su.stratified, uniform = su.uniform;
-  const double sd = su.sd;
-  const std::uint64_t seed = su.seed;
-  auto height = [hq, stratified, uniform, sd, seed, Q](long j, int q) {
-    if (!stratified) return hq[static_cast<size_t>(q)];
-    RandomStream rs(stream_seed(seed, static_cast<std::uint64_t>(j) * std::uint64_t(Q) + std::uint64_t(q),
-                                kSampledTerrainStream));
-    const double u = (q + (0.5 + (rs.uniform() - 0.5) * (1.0 - 1e-9))) / Q;  // strictly inside the bin
-    return uniform ? sd * std::sqrt(3.0) * (2.0 * u - 1.0) : sd * normal_quantile(u);
-  };
   long generation = 0, budget_left_out = 0;
   bool budget_reached = false;
   for (long first = 0; first < long(nodes.size()); ++generation) {
@@ -178,11 +164,11 @@ SampledChainResult sampled_chain(const Config& config, const Config& sweeps_conf
                         {"generation", generation}, {"first", first},          {"last", last}};
     const SweepResult sw = run_sweep(
         (last - first) * Q,
-        [config, side, biped, batch, height, Q, first]() -> SampleTask {
+        [config, side, biped, batch, hq, Q]() -> SampleTask {
           std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
-          return [w, side, biped, batch, height, Q, first](long i) {
+          return [w, side, biped, batch, hq, Q](long i) {
             StepDisturbance d;
-            d.ground_height = height(first + i / Q, static_cast<int>(i % Q));
+            d.ground_height = hq[static_cast<size_t>(i % Q)];
             const StepSummary s = w->step(batch[static_cast<size_t>(i / Q)], side, &d);
             if (s.outcome != Outcome::kWalking) return json{{"fall", outcome_name(s.outcome)}};
             const Eigen::VectorXd xn = biped ? w->mirror(s.x_plus) : s.x_plus;

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Dense>
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,13 +23,8 @@ struct SampledChainSetup {
   double radius = 100.0;       // robustness.mfpt.radius
   long max_nodes = 100000;     // robustness.mfpt.max_nodes
   std::string tag;             // the roughness's tag in the journals' names
-  bool stratified = true;      // robustness.mfpt.terrain_sampling: each node's own heights, one per bin
-  bool uniform = false;        // terrain heights uniform (else normal)
-  std::uint64_t seed = 1;      // disturbance.seed
 };
 
-// Inverse of the standard normal CDF (mfpt.cpp).
-double normal_quantile(double p);
 
 struct SampledChainResult {
   bool complete = false;       // false: a stage stopped before its end (stop_after, other ranks)
