@@ -211,6 +211,8 @@
 
 namespace stridemap::robustness_detail {
 
+namespace {
+
 // Inverse of the standard normal CDF (Acklam's rational approximation, relative error < 1.2e-9).
 double normal_quantile(double p) {
   static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
@@ -231,6 +233,19 @@ double normal_quantile(double p) {
   const double q = p - 0.5, r = q * q;
   return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
          (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+}
+
+}  // namespace
+
+// The stationary covariance S = L S L^T + B of a stable L, by iteration (to a relative change of 1e-15).
+Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& L, const Eigen::MatrixXd& B, int max_iterations) {
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(L.rows(), L.rows());
+  for (int it = 0; it < max_iterations; ++it) {
+    const Eigen::MatrixXd next = L * S * L.transpose() + B;
+    if ((next - S).norm() <= 1e-15 * next.norm()) break;
+    S = next;
+  }
+  return S;
 }
 
 namespace {
@@ -363,15 +378,6 @@ double chi2_quantile(double p, double k) {
 
 // Stationary covariance of the stable linear recursion e' = L e + w, Cov(w) = B: the fixed point of
 // S = L S L^T + B, by iteration from 0 to a relative change of 1e-15.
-Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& L, const Eigen::MatrixXd& B, int max_iterations) {
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(L.rows(), L.rows());
-  for (int it = 0; it < max_iterations; ++it) {
-    const Eigen::MatrixXd next = L * S * L.transpose() + B;
-    if ((next - S).norm() <= 1e-15 * next.norm()) break;
-    S = next;
-  }
-  return S;
-}
 
 constexpr double kThresholdSigmas = 8.0;       // outward search for a fall threshold (standard deviations)
 constexpr double kMeshModeFraction = 0.01;     // a mode off the mesh above this fraction of the dominant multiplier: reported

@@ -47,7 +47,6 @@
 #include <Eigen/Sparse>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <nanoflann.hpp>
 
@@ -96,16 +95,6 @@ Eigen::MatrixXd psd_function(const Eigen::MatrixXd& S, bool inverse, bool root) 
   return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
 }
 
-Eigen::MatrixXd stationary(const Eigen::MatrixXd& L, const Eigen::MatrixXd& B) {
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(L.rows(), L.rows());
-  for (int it = 0; it < 100000; ++it) {
-    const Eigen::MatrixXd next = L * S * L.transpose() + B;
-    if ((next - S).norm() <= 1e-15 * next.norm()) break;
-    S = next;
-  }
-  return S;
-}
-
 }  // namespace
 
 SampledChainResult sampled_chain(const Config& config, const Config& sweeps_config, const SweepOptions& base,
@@ -113,7 +102,7 @@ SampledChainResult sampled_chain(const Config& config, const Config& sweeps_conf
   SampledChainResult out;
   const int N = static_cast<int>(su.xs.size());
   const int Q = static_cast<int>(su.h.size());
-  Eigen::MatrixXd S = stationary(su.A, su.bh * su.bh.transpose() * su.sd * su.sd);
+  Eigen::MatrixXd S = stationary_covariance(su.A, su.bh * su.bh.transpose() * su.sd * su.sd, 100000);
   {
     // the linearised spread is thin where the true one is not: compass gait, 2.5 mm, a direction of sd
     // 1.3e-4 (the others 0.01-0.075) in which the walker's states lie 10-50 of those sd out
@@ -126,14 +115,8 @@ SampledChainResult sampled_chain(const Config& config, const Config& sweeps_conf
   const Eigen::MatrixXd Sp = psd_function(S, true, false);
   const Eigen::MatrixXd Wm =
       psd_function(su.A.transpose() * Sp * su.A + su.off_weight * su.off_weight * Sp, false, true);
-  const Eigen::MatrixXd Sp_root = psd_function(S, true, true);  // |x - x*|_{S^+} = |Sp_root (x - x*)|
+  const Eigen::MatrixXd Sp_root = psd_function(S, true, true);  // |x - x*|_{S^-1} = |Sp_root (x - x*)|
 
-  if (std::getenv("STRIDEMAP_DEBUG_SAMPLED")) {
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
-    std::fprintf(stderr, "S eigenvalues: ");
-    for (int i = 0; i < N; ++i) std::fprintf(stderr, "%.3e ", es.eigenvalues()[i]);
-    std::fprintf(stderr, "\n");
-  }
   NodeCloud cloud;
   cloud.dim = N;
   NodeTree tree(N, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));

@@ -32,6 +32,9 @@ struct SampledChainResult {
   json entry;                  // markov, markov_states, markov_exit_probability, ...
 };
 
+// The stationary covariance S = L S L^T + B of a stable L, by iteration (mfpt.cpp).
+Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& L, const Eigen::MatrixXd& B, int max_iterations);
+
 SampledChainResult sampled_chain(const Config& config, const Config& sweeps_config, const SweepOptions& base,
                                  const SampledChainSetup& setup);
 
