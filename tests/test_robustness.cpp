@@ -462,6 +462,16 @@ Config mfpt_config(const std::string& file, double sd, double mesh, double nodes
   return c;
 }
 
+// mfpt on config c is refused with a ConfigError whose message names key.
+void expect_mfpt_error_naming(const Config& c, const std::string& key) {
+  try {
+    run_measure("mfpt", c, threads(2));
+    ADD_FAILURE() << "accepted; expected an error naming " << key;
+  } catch (const ConfigError& err) {
+    EXPECT_NE(std::string(err.what()).find(key), std::string::npos) << err.what();
+  }
+}
+
 // Byl & Tedrake's metastability, two ways, at the chain's defaults (image reduction, cubic weights,
 // 51 mesh nodes per axis, 21 terrain nodes): on the simplest walker the chain (27.45 steps) is inside
 // the interval of 4000 walks (26.93 [26.25, 27.61]); src/robustness/mfpt.cpp lists its convergence
@@ -553,12 +563,7 @@ TEST(Measures, MfptSplitTailsReachTheTails) {
   EXPECT_GT(h.back(), 4.0 * sd);
   EXPECT_LT(h.front(), -4.0 * sd);
   c.set_value("robustness.mfpt.chain", std::string("mesh"));
-  try {
-    run_measure("mfpt", c, threads(2));
-    ADD_FAILURE() << "the mesh chain took split tails";
-  } catch (const ConfigError& err) {
-    EXPECT_NE(std::string(err.what()).find("robustness.mfpt.terrain_bins"), std::string::npos) << err.what();
-  }
+  expect_mfpt_error_naming(c, "robustness.mfpt.terrain_bins");
 }
 
 // The sampled chain's nodes come from a breadth-first exploration, one sweep per generation: the
@@ -617,13 +622,8 @@ TEST(Measures, MfptMeshSpansTheModesAStepRemembers) {
   const json narrow = run_measure("mfpt", c, threads(2)).summary["results"][0];
   EXPECT_NEAR(narrow["mesh_half_widths"][2].get<double>(), 0.5 * e["mesh_half_widths"][2].get<double>(), 1e-12);
   EXPECT_EQ(narrow["mesh_half_widths"][0].get<double>(), e["mesh_half_widths"][0].get<double>());
-  c.set_value("robustness.mfpt.mesh_dims", 1.0);
-  try {
-    run_measure("mfpt", c, threads(2));
-    ADD_FAILURE() << "one coordinate of a complex pair was accepted";
-  } catch (const ConfigError& err) {
-    EXPECT_NE(std::string(err.what()).find("robustness.mfpt.mesh_dims"), std::string::npos) << err.what();
-  }
+  c.set_value("robustness.mfpt.mesh_dims", 1.0);  // one coordinate of a complex pair
+  expect_mfpt_error_naming(c, "robustness.mfpt.mesh_dims");
 }
 
 // The threshold stage brackets the fall: from the cycle, a step landing just inside the survived

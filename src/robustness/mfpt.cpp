@@ -237,7 +237,8 @@ double normal_quantile(double p) {
 
 }  // namespace
 
-// The stationary covariance S = L S L^T + B of a stable L, by iteration (to a relative change of 1e-15).
+// Stationary covariance of the stable linear recursion e' = L e + w, Cov(w) = B: the fixed point of
+// S = L S L^T + B, by iteration from 0 to a relative change of 1e-15.
 Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& L, const Eigen::MatrixXd& B, int max_iterations) {
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(L.rows(), L.rows());
   for (int it = 0; it < max_iterations; ++it) {
@@ -246,6 +247,28 @@ Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& L, const Eigen::Mat
     S = next;
   }
   return S;
+}
+
+// BiCGSTAB (Jacobi-preconditioned) first: with many terrain nodes a row of the mesh chain holds Q x 16
+// entries and a sparse LU's fill-in takes minutes and gigabytes (51^2 x 31 states: 40 M entries); the
+// LU only if it does not reach its tolerance for every right-hand side.
+std::vector<Eigen::VectorXd> solve_chain(const Eigen::SparseMatrix<double, Eigen::RowMajor>& M,
+                                         const std::vector<Eigen::VectorXd>& rhs) {
+  std::vector<Eigen::VectorXd> sol(rhs.size());
+  Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor>> it(M);
+  it.setTolerance(1e-13);
+  it.setMaxIterations(20000);
+  bool ok = true;
+  for (size_t k = 0; k < rhs.size() && ok; ++k) {
+    sol[k] = it.solve(rhs[k]);
+    ok = it.info() == Eigen::Success;
+  }
+  if (!ok) {
+    const Eigen::SparseMatrix<double> Mc = M;  // the LU wants columns
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(Mc);
+    for (size_t k = 0; k < rhs.size(); ++k) sol[k] = lu.solve(rhs[k]);
+  }
+  return sol;
 }
 
 namespace {
@@ -375,9 +398,6 @@ double chi2_quantile(double p, double k) {
   const double t = 1.0 - a + z * std::sqrt(a);
   return k * t * t * t;
 }
-
-// Stationary covariance of the stable linear recursion e' = L e + w, Cov(w) = B: the fixed point of
-// S = L S L^T + B, by iteration from 0 to a relative change of 1e-15.
 
 constexpr double kThresholdSigmas = 8.0;       // outward search for a fall threshold (standard deviations)
 constexpr double kMeshModeFraction = 0.01;     // a mode off the mesh above this fraction of the dominant multiplier: reported
@@ -1148,25 +1168,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       }
       close_rows(states);
       M.finalize();
-      // BiCGSTAB (Jacobi-preconditioned) first: with many terrain nodes a row holds Q x 16 entries and
-      // a sparse LU's fill-in takes minutes and gigabytes (51^2 x 31 states: 40 M entries); the LU
-      // only if it does not reach its tolerance
-      std::vector<Eigen::VectorXd> rhs = {walk_on, exit_on, into_no_state}, sol(3);
-      {
-        Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor>> it(M);
-        it.setTolerance(1e-13);
-        it.setMaxIterations(20000);
-        bool ok = true;
-        for (size_t k = 0; k < rhs.size() && ok; ++k) {
-          sol[k] = it.solve(rhs[k]);
-          ok = it.info() == Eigen::Success;
-        }
-        if (!ok) {
-          const Eigen::SparseMatrix<double> Mc = M;  // the LU wants columns
-          Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(Mc);
-          for (size_t k = 0; k < rhs.size(); ++k) sol[k] = lu.solve(rhs[k]);
-        }
-      }
+      const std::vector<Eigen::VectorXd> sol = solve_chain(M, {walk_on, exit_on, into_no_state});
       // expected steps walked from each state; probability of ending by leaving the mesh; of ending
       // at a node whose stand-in state fell (the reduction's falls, not the walker's)
       const Eigen::VectorXd &m = sol[0], &m_exit = sol[1], &m_no_state = sol[2];

@@ -43,10 +43,10 @@
 // the README (robustness, the mean first-passage time).
 #include "mfpt_sampled.hpp"
 
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <nanoflann.hpp>
 
@@ -109,7 +109,8 @@ SampledChainResult sampled_chain(const Config& config, const Config& sweeps_conf
     // (second order in the landing height); floor the variances at kSpreadFloor of the largest
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (S + S.transpose()));
     Eigen::VectorXd d = es.eigenvalues();
-    for (int i = 0; i < d.size(); ++i) d[i] = std::max(d[i], kSpreadFloor * d.maxCoeff());
+    const double floor = kSpreadFloor * d.maxCoeff();
+    for (int i = 0; i < d.size(); ++i) d[i] = std::max(d[i], floor);
     S = es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
   }
   const Eigen::MatrixXd Sp = psd_function(S, true, false);
@@ -227,20 +228,7 @@ SampledChainResult sampled_chain(const Config& config, const Config& sweeps_conf
     if (!diagonal) M.insert(j, j) = 1.0;
   }
   M.makeCompressed();
-  Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor>> it(M);
-  it.setTolerance(1e-13);
-  it.setMaxIterations(20000);
-  std::unique_ptr<Eigen::SparseLU<Eigen::SparseMatrix<double>>> lu;
-  auto solve = [&](const Eigen::VectorXd& rhs) -> Eigen::VectorXd {
-    if (!lu) {
-      Eigen::VectorXd x = it.solve(rhs);
-      if (it.info() == Eigen::Success) return x;
-      const Eigen::SparseMatrix<double> Mc = M;  // the LU wants columns
-      lu = std::make_unique<Eigen::SparseLU<Eigen::SparseMatrix<double>>>(Mc);
-    }
-    return lu->solve(rhs);
-  };
-  std::vector<Eigen::VectorXd> sol = {solve(b), solve(e)};
+  const std::vector<Eigen::VectorXd> sol = solve_chain(M, {b, e});
   out.entry["markov"] = sol[0][0];
   out.entry["markov_exit_probability"] = sol[1][0];
   out.entry["markov_states"] = K;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct SampledChainResult {
 
 // The stationary covariance S = L S L^T + B of a stable L, by iteration (mfpt.cpp).
 Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& L, const Eigen::MatrixXd& B, int max_iterations);
+
+// Solves the absorbing chain's (I - T) x = r for each right-hand side, M = I - T (mfpt.cpp).
+std::vector<Eigen::VectorXd> solve_chain(const Eigen::SparseMatrix<double, Eigen::RowMajor>& M,
+                                         const std::vector<Eigen::VectorXd>& rhs);
 
 SampledChainResult sampled_chain(const Config& config, const Config& sweeps_config, const SweepOptions& base,
                                  const SampledChainSetup& setup);
