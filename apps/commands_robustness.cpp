@@ -4,6 +4,7 @@
 // atomically. A terminal shows progress and the time left.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -82,6 +83,20 @@ void print_text(const MeasureResult& r) {
                     "standard deviations of the next state)\n",
                     e["markov_states"].get<long>(), e["sampled_generations"].get<long>(),
                     e["sampled_snap_mean"].get<double>(), e["sampled_snap_max"].get<double>());
+        if (e.contains("sampled_rounds") && e["sampled_rounds"].size() > 1) {
+          const json& rounds = e["sampled_rounds"];
+          std::printf("  the chain over its refinement rounds:");
+          for (size_t k = 0; k < rounds.size(); ++k)
+            std::printf("%s %.4g (%ld nodes)", k == 0 ? "" : ",", rounds[k]["markov"].get<double>(),
+                        rounds[k]["nodes"].get<long>());
+          const double last = rounds[rounds.size() - 1]["markov"].get<double>();
+          const double before = rounds[rounds.size() - 2]["markov"].get<double>();
+          const double change = std::abs(last - before) / std::max(std::abs(last), 1e-300);
+          std::printf("\n  the last round moved the chain by %.2g%%\n", 100.0 * change);
+          if (change > 0.01)
+            std::printf("  warning: the chain still moves by more than 1%% per refinement round: raise "
+                        "robustness.mfpt.refine_rounds\n");
+        }
         if (e["sampled_budget_reached"].get<bool>())
           std::printf("  warning: robustness.mfpt.max_nodes reached (%ld end states left out): raise it, or the "
                       "spacing\n",

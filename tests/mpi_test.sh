@@ -9,7 +9,8 @@ for m in survival push_limit mfpt; do
   case $m in
     survival) args=(--set disturbance.terrain.height_sd=0.002 --set robustness.samples=9 --set robustness.steps=10) ;;
     push_limit) args=(--set "robustness.phases=[0.3,0.6]") ;;
-    mfpt) args=(--set disturbance.terrain.height_sd=0.005 --set robustness.mfpt.mesh_dims=2 --set robustness.mfpt.mesh=7
+    mfpt) args=(--set disturbance.terrain.height_sd=0.005 --set robustness.mfpt.spacing=0.7
+                --set robustness.mfpt.min_nodes=0 --set robustness.mfpt.refine_rounds=2
                 --set robustness.mfpt.terrain_nodes=5 --set robustness.mfpt.samples=20) ;;
   esac
   "$bin" robustness "$data/compass_gait.yaml" --measure $m --threads 1 --out "$tmp/one" "${args[@]}" >/dev/null 2>&1 \

@@ -451,11 +451,12 @@ TEST(Measures, BasinSliceContainsTheCycleAndLosesFarCorners) {
   EXPECT_GT(fell, 0);
 }
 
-// A config for the first-passage time on random ground of height sd, with a small chain (mesh nodes
-// per axis, terrain nodes) and that many Monte Carlo walks.
+// A config for the first-passage time on random ground of height sd, with a small mesh chain (mesh
+// nodes per axis, terrain nodes) and that many Monte Carlo walks.
 Config mfpt_config(const std::string& file, double sd, double mesh, double nodes, double samples) {
   Config c = data(file);
   c.set_value("disturbance.terrain.height_sd", sd);
+  c.set_value("robustness.mfpt.chain", std::string("mesh"));
   c.set_value("robustness.mfpt.mesh", mesh);
   c.set_value("robustness.mfpt.terrain_nodes", nodes);
   c.set_value("robustness.mfpt.samples", samples);
@@ -472,8 +473,8 @@ void expect_mfpt_error_naming(const Config& c, const std::string& key) {
   }
 }
 
-// Byl & Tedrake's metastability, two ways, at the chain's defaults (image reduction, cubic weights,
-// 51 mesh nodes per axis, 21 terrain nodes): on the simplest walker the chain (27.45 steps) is inside
+// Byl & Tedrake's metastability, two ways, at the mesh chain's defaults (image reduction, cubic weights,
+// 51 mesh nodes per axis; 21 terrain nodes): on the simplest walker the chain (27.45 steps) is inside
 // the interval of 4000 walks (26.93 [26.25, 27.61]); src/robustness/mfpt.cpp lists its convergence
 // (mesh-converged at 31 nodes; the terrain nodes' error falls as 1/Q) and the compass gait's figures.
 TEST(Measures, MeanFirstPassageTimeMarkovChainAgreesWithMonteCarlo) {
@@ -482,6 +483,8 @@ TEST(Measures, MeanFirstPassageTimeMarkovChainAgreesWithMonteCarlo) {
   c.set_value("robustness.mfpt.samples", 4000.0);
   c.set_value("robustness.mfpt.max_steps", 5000.0);
   c.set_value("robustness.mfpt.mesh_dims", 2.0);
+  c.set_value("robustness.mfpt.chain", std::string("mesh"));
+  c.set_value("robustness.mfpt.terrain_nodes", 21.0);
   const MeasureResult r = run_measure("mfpt", c, threads(2));
   const json& e = r.summary["results"][0];
   const double mc = e["monte_carlo"].get<double>(), markov = e["markov"].get<double>();
@@ -497,7 +500,7 @@ TEST(Measures, MeanFirstPassageTimeMarkovChainAgreesWithMonteCarlo) {
 
 // Where the chain cannot represent a gait it says so: on the paper's controlled 3D gait at 1 cm
 // roughness the stand-ins on the mesh plane fall 2-4 standard deviations out where the true states
-// walk on, and most of the chain's walks end there (0.74 at the defaults: chain 11.5 steps against
+// walk on, and most of the chain's walks end there (0.74 at the mesh chain's defaults: 11.5 steps against
 // the Monte Carlo's 586), which the summary reports (and the command prints as a warning).
 TEST(Measures, MfptChainReportsWhereItsStandInsFall) {
   Config c = mfpt_config("controlled_spline.yaml", 0.01, 15.0, 5.0, 20.0);
@@ -509,29 +512,61 @@ TEST(Measures, MfptChainReportsWhereItsStandInsFall) {
   EXPECT_LT(e["markov"].get<double>(), e["ci"][0].get<double>()) << e.dump();  // and it is far off
 }
 
-// The chain on sampled true states (robustness.mfpt.chain = sampled) is the chain of a walker on its
-// 21-valued terrain (the terrain nodes), whose exact figure is
-// the Monte Carlo on the same terrain (mc_terrain = nodes, each draw replaced by its bin's node): on
-// the simplest walker (3e-4) the chain gives 27.56 steps, the Monte Carlo on the nodes 27.72 [27.03,
-// 28.42] (4000 walks). Every snap moves the next state by at most the spacing, and the chain's walks
-// end at the walker's falls, not at the edge of its sampled states.
+// The chain on sampled true states (robustness.mfpt.chain = sampled, the default) is the chain of a
+// walker on its Q-valued terrain (the terrain nodes: 21, tails split, 27 heights), whose exact figure
+// is the Monte Carlo on the same terrain (mc_terrain = nodes, each draw replaced by its bin's node).
+// On the simplest walker (3e-4) the explored chain (spacing 0.3, no minimum node count) is low, and
+// the refinement rounds, which make nodes of the end states whose snaps carry the largest
+// first-order share of its error, bring it inside the interval of 16000 walks on the nodes. Every snap
+// moves the next state by at most the spacing, and the chain's walks end at the walker's falls, not
+// at the edge of its sampled states.
 TEST(Measures, MfptSampledChainAgreesWithTheMonteCarloOnItsTerrain) {
   Config c = data("simplest_walker.yaml");
   c.set_value("disturbance.terrain.height_sd", 3e-4);
-  c.set_value("robustness.mfpt.chain", std::string("sampled"));
   c.set_value("robustness.mfpt.mc_terrain", std::string("nodes"));
-  c.set_value("robustness.mfpt.samples", 4000.0);
+  c.set_value("robustness.mfpt.samples", 16000.0);
   c.set_value("robustness.mfpt.max_steps", 5000.0);
+  c.set_value("robustness.mfpt.terrain_nodes", 21.0);
+  c.set_value("robustness.mfpt.spacing", 0.3);
+  c.set_value("robustness.mfpt.spacing_own_weight", 0.3);
+  c.set_value("robustness.mfpt.min_nodes", 0.0);
+  c.set_value("robustness.mfpt.refine_rounds", 4.0);
   const MeasureResult r = run_measure("mfpt", c, threads(2));
   EXPECT_EQ(r.summary["chain"].get<std::string>(), "sampled");
+  EXPECT_EQ(r.summary["terrain_bins"].get<std::string>(), "split_tails");
   const json& e = r.summary["results"][0];
   EXPECT_EQ(e["mc_censored"].get<long>(), 0) << e.dump();
   EXPECT_TRUE(e["markov_within_ci"].get<bool>()) << e.dump();
+  const json& rounds = e["sampled_rounds"];
+  ASSERT_EQ(rounds.size(), 5u) << e.dump();
+  EXPECT_LT(rounds[0]["markov"].get<double>(), e["ci"][0].get<double>()) << e.dump();  // explored only: low
+  EXPECT_EQ(rounds[4]["markov"].get<double>(), e["markov"].get<double>());
+  for (size_t k = 1; k < rounds.size(); ++k)
+    EXPECT_GT(rounds[k]["nodes"].get<long>(), rounds[k - 1]["nodes"].get<long>());
   EXPECT_FALSE(e["sampled_budget_reached"].get<bool>());
   EXPECT_GT(e["markov_states"].get<long>(), 1000);
   EXPECT_LE(e["sampled_snap_max"].get<double>(), c.number("robustness.mfpt.spacing"));
   EXPECT_LT(e["markov_exit_probability"].get<double>(), 0.1) << e.dump();
   EXPECT_GE(e["markov_exit_probability"].get<double>(), 0.0);
+}
+
+// Too few nodes at the spacing asked for (robustness.mfpt.min_nodes): the spacing shrinks until
+// there are enough, and the summary says to what.
+TEST(Measures, MfptSampledChainShrinksItsSpacingToItsMinimumNodes) {
+  Config c = mfpt_config("compass_gait.yaml", 0.004, 7.0, 7.0, 10.0);
+  c.set_value("robustness.mfpt.chain", std::string("sampled"));
+  c.set_value("robustness.mfpt.spacing", 1.0);
+  c.set_value("robustness.mfpt.max_steps", 100.0);
+  c.set_value("robustness.mfpt.refine_rounds", 0.0);
+  c.set_value("robustness.mfpt.min_nodes", 0.0);
+  const json coarse = run_measure("mfpt", c, threads(2)).summary["results"][0];
+  const long few = coarse["markov_states"].get<long>();
+  EXPECT_EQ(coarse["sampled_spacing"].get<double>(), 1.0);
+  c.set_value("robustness.mfpt.min_nodes", double(4 * few));
+  const json fine = run_measure("mfpt", c, threads(2)).summary["results"][0];
+  EXPECT_GE(fine["markov_states"].get<long>(), 4 * few) << fine.dump();
+  EXPECT_LT(fine["sampled_spacing"].get<double>(), 1.0);
+  EXPECT_LE(fine["sampled_snap_max"].get<double>(), fine["sampled_spacing"].get<double>());
 }
 
 // Split tails (terrain_bins = split_tails): each outer equal-probability bin of 21 cut into 4, out to
@@ -543,6 +578,8 @@ TEST(Measures, MfptSplitTailsReachTheTails) {
   Config c = mfpt_config("compass_gait.yaml", sd, 7.0, 21.0, 10.0);
   c.set_value("robustness.mfpt.chain", std::string("sampled"));
   c.set_value("robustness.mfpt.spacing", 1.0);
+  c.set_value("robustness.mfpt.min_nodes", 0.0);
+  c.set_value("robustness.mfpt.refine_rounds", 0.0);
   c.set_value("robustness.mfpt.max_steps", 100.0);
   c.set_value("robustness.mfpt.terrain_bins", std::string("split_tails"));
   const json e = run_measure("mfpt", c, threads(2)).summary["results"][0];
@@ -564,28 +601,36 @@ TEST(Measures, MfptSplitTailsReachTheTails) {
   EXPECT_LT(h.front(), -4.0 * sd);
   c.set_value("robustness.mfpt.chain", std::string("mesh"));
   expect_mfpt_error_naming(c, "robustness.mfpt.terrain_bins");
+  // auto: split with the sampled chain (above: 27 heights), equal probability with the mesh chain
+  c.set_value("robustness.mfpt.terrain_bins", std::string("auto"));
+  const json mesh = run_measure("mfpt", c, threads(2)).summary;
+  EXPECT_EQ(mesh["terrain_bins"].get<std::string>(), "equal_probability");
+  EXPECT_EQ(mesh["results"][0]["terrain_heights"].size(), 21u);
 }
 
-// The sampled chain's nodes come from a breadth-first exploration, one sweep per generation: the
-// same figure for any thread count, and a run stopped anywhere (as a kill would) and started again
-// ends with the uninterrupted run's output.
+// The sampled chain's nodes come from a breadth-first exploration and refinement rounds, one sweep
+// per generation: the same figure for any thread count, and a run stopped anywhere (as a kill would)
+// and started again ends with the uninterrupted run's output.
 TEST(Measures, MfptSampledChainIsDeterministicAndResumes) {
   Config c = mfpt_config("compass_gait.yaml", 0.004, 7.0, 7.0, 20.0);
   c.set_value("robustness.mfpt.chain", std::string("sampled"));
   c.set_value("robustness.mfpt.spacing", 0.5);
+  c.set_value("robustness.mfpt.min_nodes", 0.0);
+  c.set_value("robustness.mfpt.refine_rounds", 2.0);
   c.set_value("robustness.mfpt.max_steps", 200.0);
   const MeasureResult one = run_measure("mfpt", c, threads(1)), two = run_measure("mfpt", c, threads(2));
   const json& e = two.summary["results"][0];
   ASSERT_TRUE(e.contains("markov")) << e.dump();
   EXPECT_GT(e["sampled_generations"].get<long>(), 2);
+  EXPECT_EQ(e["sampled_rounds"].size(), 3u);
   EXPECT_EQ(one.summary["results"].dump(), two.summary["results"].dump());
   const std::string dir = temp_dir("mfpt_sampled_resume");
   SweepOptions o = threads(2);
   o.journal = dir + "/mfpt";
-  o.stop_after = 40;
+  o.stop_after = 200;
   MeasureResult part = run_measure("mfpt", c, o);
   int runs = 1;
-  for (; !part.complete && runs < 500; ++runs) part = run_measure("mfpt", c, o);
+  for (; !part.complete && runs < 2000; ++runs) part = run_measure("mfpt", c, o);
   EXPECT_GT(runs, 2);  // it was stopped, more than once
   ASSERT_TRUE(part.complete);
   EXPECT_EQ(part.summary["results"].dump(), two.summary["results"].dump());
@@ -693,6 +738,10 @@ TEST(Measures, MfptProjectedMonteCarlo) {
   w.set_value("robustness.mfpt.max_steps", 5000.0);
   w.set_value("robustness.mfpt.mesh_dims", 2.0);
   w.set_value("robustness.mfpt.mesh", 27.0);
+  w.set_value("robustness.mfpt.terrain_nodes", 21.0);
+  w.set_value("robustness.mfpt.chain", std::string("sampled"));
+  expect_mfpt_error_naming(w, "robustness.mfpt.projected_samples");  // it walks the mesh chain's reduction
+  w.set_value("robustness.mfpt.chain", std::string("mesh"));
   const json e = run_measure("mfpt", w, threads(2)).summary["results"][0];
   long total = 0, stand_in = 0;
   for (const auto& [how, n] : e["projected_mc_outcomes"].items()) {

@@ -161,17 +161,17 @@ const std::vector<ParamSpec>& parameter_table() {
         integer("robustness.mfpt.samples", 400, 2, 1e8, "mfpt: Monte Carlo walks per roughness"),
         integer("robustness.mfpt.max_steps", 20000, 1, 1e9, "mfpt: a Monte Carlo walk still walking is censored here"),
         num("robustness.mfpt.confidence", "-", 0.95, 0.5, 0.9999, "mfpt: confidence level of the Monte Carlo interval"),
-        str("robustness.mfpt.chain", "mesh", {"mesh", "sampled"},
+        str("robustness.mfpt.chain", "sampled", {"mesh", "sampled"},
             "mfpt: the Markov chain's states: a mesh over the cycle's slowest modes (stand-ins on its plane), or "
             "sampled true post-impact states, each step exact and its end state snapped to the nearest one "
             "(robustness.mfpt.spacing)"),
         num("robustness.mfpt.radius", "-", 100.0, 0.5, 1e6,
             "mfpt, chain sampled: end states further from the cycle than this (in standard deviations of the "
             "linearised stationary spread, each direction's variance floored at 1% of the largest) do not become nodes"),
-        num("robustness.mfpt.spacing", "-", 0.15, 1e-3, 10,
+        num("robustness.mfpt.spacing", "-", 0.5, 1e-3, 10,
             "mfpt, chain sampled: node spacing, in standard deviations of the next state's linearised spread "
             "(a snap to a node moves the next state by at most this much)"),
-        num("robustness.mfpt.spacing_own_weight", "-", 0.3, 0.0, 10,
+        num("robustness.mfpt.spacing_own_weight", "-", 0.1, 0.0, 10,
             "mfpt, chain sampled: weight of the state's own deviation in the snapping metric, beside the next "
             "state's (the directions a step forgets at first order still act at second order)"),
         str("robustness.mfpt.mc_terrain", "continuous", {"continuous", "nodes"},
@@ -181,6 +181,14 @@ const std::vector<ParamSpec>& parameter_table() {
         integer("robustness.mfpt.max_nodes", 200000, 1, 1e8,
                 "mfpt, chain sampled: most nodes; end states left further than the spacing from every node end "
                 "the chain's walk (markov_exit_probability)"),
+        integer("robustness.mfpt.min_nodes", 20000, 0, 1e8,
+                "mfpt, chain sampled: fewest nodes before refinement: while the exploration gives fewer, the spacing "
+                "shrinks by a factor 0.8 and the end states already stepped are covered at it"),
+        integer("robustness.mfpt.refine_rounds", 8, 0, 1000,
+                "mfpt, chain sampled: rounds of refinement after the exploration: each adds, as nodes, the end "
+                "states of the snaps that carry the largest first-order share of the chain's error"),
+        num("robustness.mfpt.refine_fraction", "-", 0.1, 1e-6, 10,
+            "mfpt, chain sampled: nodes each refinement round adds, as a fraction of the nodes it starts with"),
         integer("robustness.mfpt.mesh_dims", 0, 0, 3,
                 "mfpt: Markov mesh dimension: the coordinates of the modes it spans, by modulus (a real multiplier: "
                 "one, a complex pair: two); 0: the dominant mode's. Spanning every mode a step remembers makes "
@@ -193,16 +201,17 @@ const std::vector<ParamSpec>& parameter_table() {
                 "mfpt: Markov mesh points per axis of the modes after the dominant one (mesh_dims beyond it; 0: as robustness.mfpt.mesh)"),
         num("robustness.mfpt.mesh_sigmas", "-", 8.0, 0.5, 100,
             "mfpt: mesh half-width in standard deviations of the linearised stationary spread (outside: a fall)"),
-        integer("robustness.mfpt.terrain_nodes", 21, 2, 1001,
+        integer("robustness.mfpt.terrain_nodes", 41, 2, 1001,
             "mfpt: equal-probability bins (represented as robustness.mfpt.node_placement says) that discretise "
             "the terrain in the Markov chain (its error falls as 1/Q: about 30/Q steps on both walkers measured)"),
         integer("robustness.mfpt.terrain_tail_bins", 4, 2, 100,
                 "mfpt, terrain_bins split_tails: bins each outer equal-probability bin is cut into (equal widths out to "
                 "robustness.mfpt.terrain_tail_sd, then the rest of the tail)"),
-        str("robustness.mfpt.terrain_bins", "equal_probability", {"equal_probability", "split_tails"},
+        str("robustness.mfpt.terrain_bins", "auto", {"auto", "equal_probability", "split_tails"},
             "mfpt: the chain's terrain bins: Q of equal probability, or (normal heights, chain sampled) those with each "
             "outer bin cut into robustness.mfpt.terrain_tail_bins, each with its probability (represents the tails that "
-            "equal-probability bins cut off at about 2 sd: the paper's controlled gait falls from them)"),
+            "equal-probability bins cut off at about 2 sd: the paper's controlled gait falls from them); auto: "
+            "split_tails with the sampled chain, equal_probability with the mesh chain"),
         num("robustness.mfpt.terrain_tail_sd", "-", 4.0, 0.5, 20,
             "mfpt, terrain_bins split_tails: the split outer bins reach out to this many standard deviations, the last one beyond"),
         str("robustness.mfpt.interpolation", "cubic", {"linear", "cubic"},

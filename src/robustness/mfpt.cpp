@@ -7,8 +7,8 @@
 // it is the geometric maximum-likelihood estimate C / F (C steps walked in all, F falls), the interval
 // from Wilson-Hilferty bounds on F (exact enough for F >= 5).
 //
-// Markov chain (robustness.mfpt.chain = mesh, the default; chain = sampled: nodes that are true
-// states, mfpt_sampled.cpp): the one-step map x_{k+1} = P(x_k, h_k) on post-impact states (biped3d: mirrored to
+// Markov chain (robustness.mfpt.chain = sampled, the default: nodes that are true states, refined
+// where the chain's error is, mfpt_sampled.cpp; chain = mesh, below): the one-step map x_{k+1} = P(x_k, h_k) on post-impact states (biped3d: mirrored to
 // the starting side, which needs a symmetric gait), h_k the landing height of step k drawn
 // independently each step. A post-impact state after uneven ground is off the flat-ground section
 // (by a component proportional to h), so the chain state remembers the last terrain node:
@@ -553,7 +553,12 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   const std::string placement = config.string("robustness.mfpt.node_placement");
   const bool image = config.string("robustness.mfpt.reduction") == "image";
   const bool sampled = config.string("robustness.mfpt.chain") == "sampled";
-  if (!sampled && config.string("robustness.mfpt.terrain_bins") == "split_tails")
+  const std::string bins_key = config.string("robustness.mfpt.terrain_bins");
+  const bool split_tails = bins_key == "split_tails" || (bins_key == "auto" && sampled);
+  if (sampled && config.integer("robustness.mfpt.projected_samples") > 0)
+    throw ConfigError("robustness.mfpt.projected_samples: the projected Monte Carlo walks the mesh chain's reduction; "
+                      "use it with robustness.mfpt.chain = mesh");
+  if (!sampled && split_tails)
     throw ConfigError("robustness.mfpt.terrain_bins: split_tails adds bins, which the mesh chain's states do not "
                       "index; use it with robustness.mfpt.chain = sampled");
   // the sweeps do not depend on the interpolation (only the chain built from them does): a journal of
@@ -565,7 +570,9 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   // nor do the sampled chain's keys touch the other stages (its own stages name them in their
   // descriptions), nor the Monte Carlo's terrain the chain's (the Monte Carlo's description names it)
   for (const char* key : {"robustness.mfpt.chain", "robustness.mfpt.spacing", "robustness.mfpt.spacing_own_weight",
-                          "robustness.mfpt.radius", "robustness.mfpt.max_nodes", "robustness.mfpt.mc_terrain"})
+                          "robustness.mfpt.radius", "robustness.mfpt.max_nodes", "robustness.mfpt.mc_terrain",
+                          "robustness.mfpt.refine_rounds", "robustness.mfpt.refine_fraction",
+                          "robustness.mfpt.min_nodes"})
     sweeps_config.erase(key);
 
   // one-step map at the cycle, in the starting side's coordinates
@@ -696,7 +703,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
     for (int k = 0; k < geo.d; ++k)
       geo.half[k] = (k < dominant_dims || sigmas_minor <= 0.0 ? sigmas : sigmas_minor) * std::sqrt(std::max(Sg(k, k), 1e-300));
     const TerrainNodes tn = terrain_nodes(sd, c.spec.terrain_uniform, Q, placement,
-                                          config.string("robustness.mfpt.terrain_bins") == "split_tails"
+                                          split_tails
                                               ? static_cast<int>(config.integer("robustness.mfpt.terrain_tail_bins"))
                                               : 1,
                                           config.number("robustness.mfpt.terrain_tail_sd"));
@@ -831,6 +838,9 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
       su.off_weight = config.number("robustness.mfpt.spacing_own_weight");
       su.radius = config.number("robustness.mfpt.radius");
       su.max_nodes = config.integer("robustness.mfpt.max_nodes");
+      su.min_nodes = config.integer("robustness.mfpt.min_nodes");
+      su.refine_rounds = static_cast<int>(config.integer("robustness.mfpt.refine_rounds"));
+      su.refine_fraction = config.number("robustness.mfpt.refine_fraction");
       su.tag = tag;
       sc = sampled_chain(config, sweeps_config, base, su);
     }
@@ -1258,6 +1268,7 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
   if (geo.d > dominant_dims) r.summary["mesh_minor"] = n_minor;
   r.summary["terrain_nodes"] = Q;
   r.summary["chain"] = sampled ? "sampled" : "mesh";
+  r.summary["terrain_bins"] = split_tails ? "split_tails" : "equal_probability";
   r.summary["dropped_multiplier"] = dropped_multiplier;
   r.summary["dropped_multiplier_significant"] =
       dropped_multiplier >= kMeshModeFraction * std::abs(es.eigenvalues()[modes[0]]);

@@ -38,12 +38,32 @@
 // mesh; markov_exit_probability says how often).
 // Expected steps from node j: g_j = sum_q p_q walks_jq (1 + covered_jq g_{nn(jq)}), solved as
 // (I - T) g = b; the chain's figure is g_0.
+// Too few nodes (robustness.mfpt.min_nodes; a walker of few dimensions at a spacing meant for six):
+// the spacing shrinks by kSpacingShrink, the end states already stepped are covered at it, and the
+// exploration goes on from the nodes that adds, until there are enough.
+//
+// Refinement (robustness.mfpt.refine_rounds): the snap's error is not spread evenly. To first order
+// the chain's figure is off by sum_jq v_j p_q (m(x_jq) - m(y_nn(jq))), v_j the expected visits to
+// node j from the cycle ((I - T)^T v = e_0), m the expected steps; with m's gradient at the node
+// snapped to (least squares over its 2N + 2 nearest nodes, metric units) each snap's share is
+//   eta_jq = v_j p_q grad m(y_k) . (z_jq - z_k).
+// On the paper's controlled gait (1 cm, spacing 0.5) half of sum |eta| sits in 0.1% of the snaps,
+// from 132 nodes within 4 sd of the cycle, where the walks spend their steps and m falls from 478 to
+// 1 over a few sd (states that fall next step lie that close in the floored metric); the figure was
+// 219 steps (46%) low by that estimate. Each round makes nodes of the end states of the snaps of
+// largest |eta| (robustness.mfpt.refine_fraction of the nodes; one a node of the same round already
+// halved is skipped), explores from them as above, and solves again. Measured on 21 split-tail
+// terrain nodes: 477.7, 570.7, 618.6, 622.9, 624.6, 626.4, 627.5, 627.9, 628.9 over rounds 0-8 (31k to
+// 68k nodes, 140 s), the Monte Carlo on the same nodes 627; without refinement the spacing must come
+// down to 0.3 (170k nodes) for 578. Each round's figure and first-order estimate (error_estimate,
+// which overstates what is left: its gradients are rough) are in the summary (sampled_rounds).
 //
 // The snap is the chain's error; measured figures (spacing, terrain nodes, the Monte Carlos) are in
 // the README (robustness, the mean first-passage time).
 #include "mfpt_sampled.hpp"
 
 #include <Eigen/Sparse>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -56,6 +76,7 @@ namespace stridemap::robustness_detail {
 
 namespace {
 
+constexpr double kSpacingShrink = 0.8;  // per pass while the nodes number fewer than robustness.mfpt.min_nodes
 constexpr double kSpreadFloor = 1e-2;  // variance floor, relative to the largest (sd: 0.1 of the largest)
 
 // The nodes' metric coordinates (z = W (x - x*), |z - z'| = d(x, x')), as nanoflann's dataset.
@@ -138,97 +159,232 @@ SampledChainResult sampled_chain(const Config& config, const Config& sweeps_conf
   const std::vector<double> hq = su.h;
   long generation = 0, budget_left_out = 0;
   bool budget_reached = false;
-  for (long first = 0; first < long(nodes.size()); ++generation) {
-    const long last = long(nodes.size());  // this generation: nodes [first, last)
-    const std::vector<Eigen::VectorXd> batch(nodes.begin() + first, nodes.end());
-    char stage[64];
-    std::snprintf(stage, sizeof stage, "sampled_g%ld_%s", generation, su.tag.c_str());
-    const json extra = {{"roughness", su.sd},         {"spacing", su.spacing},   {"own_weight", su.off_weight},
-                        {"radius", su.radius},        {"max_nodes", su.max_nodes}, {"nodes", Q},
-                        {"generation", generation}, {"first", first},          {"last", last}};
-    const SweepResult sw = run_sweep(
-        (last - first) * Q,
-        [config, side, biped, batch, hq, Q]() -> SampleTask {
-          std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
-          return [w, side, biped, batch, hq, Q](long i) {
-            StepDisturbance d;
-            d.ground_height = hq[static_cast<size_t>(i % Q)];
-            const StepSummary s = w->step(batch[static_cast<size_t>(i / Q)], side, &d);
-            if (s.outcome != Outcome::kWalking) return json{{"fall", outcome_name(s.outcome)}};
-            const Eigen::VectorXd xn = biped ? w->mirror(s.x_plus) : s.x_plus;
-            return json{{"x", std::vector<double>(xn.data(), xn.data() + xn.size())}};
-          };
-        },
-        stage_options(base, "mfpt", stage, sweeps_config, extra));
-    out.computed += sw.computed;
-    out.resumed += sw.resumed;
-    if (!sw.complete) return out;
-    // new nodes, in the order (node, q): deterministic whatever the threads
-    for (long j = first; j < last; ++j) {
-      ends.emplace_back(static_cast<size_t>(Q));
-      fall_label.emplace_back(static_cast<size_t>(Q));
-      for (int q = 0; q < Q; ++q) {
-        const json& rec = sw.records[static_cast<size_t>((j - first) * Q + q)];
-        if (!rec.contains("x")) {
-          fall_label.back()[q] = rec["fall"].get<std::string>();
-          continue;
-        }
-        const std::vector<double> v = rec["x"].get<std::vector<double>>();
-        const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(v.data(), long(v.size()));
-        ends.back()[q] = x;
-        if ((Sp_root * (x - su.xs)).norm() > su.radius) continue;
-        if (nearest(tree, cloud, Wm * (x - su.xs)).second <= su.spacing) continue;
-        if (long(nodes.size()) >= su.max_nodes) {
-          budget_reached = true;
-          ++budget_left_out;
-          continue;
-        }
-        add_node(x);
-      }
+  double spacing = su.spacing;  // shrunk while the nodes number fewer than su.min_nodes
+  // an end state further than the spacing from every node becomes one (within the radius, while the
+  // budget lasts)
+  auto cover = [&](const Eigen::VectorXd& x) {
+    if ((Sp_root * (x - su.xs)).norm() > su.radius) return;
+    if (nearest(tree, cloud, Wm * (x - su.xs)).second <= spacing) return;
+    if (long(nodes.size()) >= su.max_nodes) {
+      budget_reached = true;
+      ++budget_left_out;
+      return;
     }
-    first = last;
-  }
+    add_node(x);
+  };
+  // breadth-first exploration from the nodes [first, end): generations until every walking end state
+  // within the radius is covered (or the budget is spent); false if a sweep stopped before its end
+  auto explore = [&](long first, int round) -> bool {
+    for (; first < long(nodes.size()); ++generation) {
+      const long last = long(nodes.size());  // this generation: nodes [first, last)
+      const std::vector<Eigen::VectorXd> batch(nodes.begin() + first, nodes.end());
+      char stage[64];
+      std::snprintf(stage, sizeof stage, "sampled_g%ld_%s", generation, su.tag.c_str());
+      const json extra = {{"roughness", su.sd},      {"spacing", su.spacing}, {"spacing_now", spacing},
+                          {"min_nodes", su.min_nodes},
+                          {"own_weight", su.off_weight}, {"radius", su.radius},
+                          {"max_nodes", su.max_nodes},   {"nodes", Q},
+                          {"generation", generation},    {"first", first},
+                          {"last", last},                {"round", round},
+                          {"refine_rounds", su.refine_rounds}, {"refine_fraction", su.refine_fraction}};
+      const SweepResult sw = run_sweep(
+          (last - first) * Q,
+          [config, side, biped, batch, hq, Q]() -> SampleTask {
+            std::shared_ptr<DisturbedWalker> w(make_walker(config).release());
+            return [w, side, biped, batch, hq, Q](long i) {
+              StepDisturbance d;
+              d.ground_height = hq[static_cast<size_t>(i % Q)];
+              const StepSummary s = w->step(batch[static_cast<size_t>(i / Q)], side, &d);
+              if (s.outcome != Outcome::kWalking) return json{{"fall", outcome_name(s.outcome)}};
+              const Eigen::VectorXd xn = biped ? w->mirror(s.x_plus) : s.x_plus;
+              return json{{"x", std::vector<double>(xn.data(), xn.data() + xn.size())}};
+            };
+          },
+          stage_options(base, "mfpt", stage, sweeps_config, extra));
+      out.computed += sw.computed;
+      out.resumed += sw.resumed;
+      if (!sw.complete) return false;
+      // new nodes, in the order (node, q): deterministic whatever the threads
+      for (long j = first; j < last; ++j) {
+        ends.emplace_back(static_cast<size_t>(Q));
+        fall_label.emplace_back(static_cast<size_t>(Q));
+        for (int q = 0; q < Q; ++q) {
+          const json& rec = sw.records[static_cast<size_t>((j - first) * Q + q)];
+          if (!rec.contains("x")) {
+            fall_label.back()[q] = rec["fall"].get<std::string>();
+            continue;
+          }
+          const std::vector<double> v = rec["x"].get<std::vector<double>>();
+          const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(v.data(), long(v.size()));
+          ends.back()[q] = x;
+          cover(x);
+        }
+      }
+      first = last;
+    }
+    return true;
+  };
 
   // the chain: T (node -> nearest node of each walking end state), b (probability of walking on),
-  // e (probability of walking to an uncovered state: the walk ends there)
-  const long K = long(nodes.size());
-  Eigen::SparseMatrix<double, Eigen::RowMajor> M(K, K);
-  M.reserve(Eigen::VectorXi::Constant(K, Q + 1));
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(K), e = Eigen::VectorXd::Zero(K);
-  long fall_steps = 0, exits = 0;
-  double snap_max = 0.0, snap_sum = 0.0;
-  long snaps = 0;
-  std::map<std::string, long> falls_by_label;
-  for (long j = 0; j < K; ++j) {
-    std::map<long, double> row;
-    for (int q = 0; q < Q; ++q) {
-      const Eigen::VectorXd& x = ends[j][q];
-      if (x.size() == 0) {
-        ++fall_steps;
-        ++falls_by_label[fall_label[j][q]];
-        continue;
+  // e (probability of walking to an uncovered state: the walk ends there); snap[j * Q + q]: the
+  // node a walking end state is snapped to (-1: fell or uncovered)
+  struct Chain {
+    Eigen::SparseMatrix<double, Eigen::RowMajor> M;
+    Eigen::VectorXd b, e;
+    std::vector<long> snap;
+    long fall_steps = 0, exits = 0, snaps = 0;
+    double snap_max = 0.0, snap_sum = 0.0;
+    std::map<std::string, long> falls_by_label;
+  };
+  auto build = [&]() {
+    Chain c;
+    const long K = long(nodes.size());
+    c.M.resize(K, K);
+    c.M.reserve(Eigen::VectorXi::Constant(K, Q + 1));
+    c.b = Eigen::VectorXd::Zero(K);
+    c.e = Eigen::VectorXd::Zero(K);
+    c.snap.assign(static_cast<size_t>(K * Q), -1);
+    for (long j = 0; j < K; ++j) {
+      std::map<long, double> row;
+      for (int q = 0; q < Q; ++q) {
+        const Eigen::VectorXd& x = ends[j][q];
+        if (x.size() == 0) {
+          ++c.fall_steps;
+          ++c.falls_by_label[fall_label[j][q]];
+          continue;
+        }
+        c.b[j] += su.p[q];
+        const auto [k, dist] = nearest(tree, cloud, Wm * (x - su.xs));
+        if (dist > spacing) {
+          c.e[j] += su.p[q];
+          ++c.exits;
+          continue;
+        }
+        c.snap[static_cast<size_t>(j * Q + q)] = k;
+        c.snap_max = std::max(c.snap_max, dist);
+        c.snap_sum += dist;
+        ++c.snaps;
+        row[k] += su.p[q];
       }
-      b[j] += su.p[q];
-      const auto [k, dist] = nearest(tree, cloud, Wm * (x - su.xs));
-      if (dist > su.spacing) {
-        e[j] += su.p[q];
-        ++exits;
-        continue;
+      bool diagonal = false;
+      for (const auto& [col, t] : row) {
+        if (col == j) diagonal = true;
+        c.M.insert(j, col) = (col == j ? 1.0 : 0.0) - t;
       }
-      snap_max = std::max(snap_max, dist);
-      snap_sum += dist;
-      ++snaps;
-      row[k] += su.p[q];
+      if (!diagonal) c.M.insert(j, j) = 1.0;
     }
-    bool diagonal = false;
-    for (const auto& [col, t] : row) {
-      if (col == j) diagonal = true;
-      M.insert(j, col) = (col == j ? 1.0 : 0.0) - t;
-    }
-    if (!diagonal) M.insert(j, j) = 1.0;
+    c.M.makeCompressed();
+    return c;
+  };
+
+  if (!explore(0, 0)) return out;
+  // too few nodes (a walker of few dimensions, or a coarse spacing): shrink the spacing, cover the end
+  // states already stepped at the new one, explore what that adds
+  while (long(nodes.size()) < su.min_nodes && !budget_reached && spacing > 1e-2 * su.spacing) {
+    spacing *= kSpacingShrink;
+    const long first = long(nodes.size());
+    for (long j = 0; j < first; ++j)
+      for (int q = 0; q < Q; ++q)
+        if (ends[j][q].size() > 0) cover(ends[j][q]);
+    if (!explore(first, 0)) return out;
   }
-  M.makeCompressed();
-  const std::vector<Eigen::VectorXd> sol = solve_chain(M, {b, e});
+  Chain chain;
+  std::vector<Eigen::VectorXd> sol;
+  json rounds = json::array();
+  for (int round = 0;; ++round) {
+    chain = build();
+    sol = solve_chain(chain.M, {chain.b, chain.e});
+    const long K = long(nodes.size());
+    json r = {{"round", round}, {"markov", sol[0][0]}, {"nodes", K}, {"exit_probability", sol[1][0]}};
+    if (round == su.refine_rounds || budget_reached) {
+      rounds.push_back(r);
+      break;
+    }
+    // refinement (robustness.mfpt.refine_rounds): each snap's first-order share of the chain's error,
+    //   eta_jq = v_j p_q grad m(y_k) . (z_jq - z_k),
+    // v the expected visits to each node from the cycle ((I - T)^T v = e_0), grad m the expected
+    // steps' gradient at the node snapped to (least squares over its nearest nodes, metric units);
+    // the end states of the snaps of largest |eta| become nodes
+    Eigen::SparseMatrix<double, Eigen::RowMajor> Mt = chain.M.transpose();
+    Eigen::VectorXd e0 = Eigen::VectorXd::Zero(K);
+    e0[0] = 1.0;
+    const Eigen::VectorXd v = solve_chain(Mt, {e0})[0];
+    const Eigen::VectorXd& m = sol[0];
+    const int neighbours = static_cast<int>(std::min<long>(2 * N + 2, K - 1));
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(N, K);
+    if (neighbours >= N) {
+      std::vector<size_t> idx(static_cast<size_t>(neighbours + 1));
+      std::vector<double> d2(static_cast<size_t>(neighbours + 1));
+      for (long k = 0; k < K; ++k) {
+        const double* zk = &cloud.z[static_cast<size_t>(k * N)];
+        nanoflann::KNNResultSet<double, size_t> res(static_cast<size_t>(neighbours + 1));
+        res.init(idx.data(), d2.data());
+        tree.findNeighbors(res, zk, nanoflann::SearchParams());
+        Eigen::MatrixXd X(neighbours, N);
+        Eigen::VectorXd y(neighbours);
+        int rows = 0;
+        for (size_t t = 0; t < res.size() && rows < neighbours; ++t) {
+          if (long(idx[t]) == k) continue;
+          for (int i = 0; i < N; ++i) X(rows, i) = cloud.z[idx[t] * size_t(N) + size_t(i)] - zk[i];
+          y[rows] = m[long(idx[t])] - m[k];
+          ++rows;
+        }
+        X.conservativeResize(rows, N);
+        y.conservativeResize(rows);
+        Eigen::MatrixXd XtX = X.transpose() * X;
+        XtX.diagonal().array() += 1e-9 * std::max(XtX.trace(), 1e-300);
+        G.col(k) = XtX.ldlt().solve(X.transpose() * y);
+      }
+    }
+    struct Candidate {
+      double eta;
+      long jq;
+      double dist;
+    };
+    std::vector<Candidate> cand;
+    double eta_signed = 0.0, eta_abs = 0.0;
+    for (long j = 0; j < K; ++j)
+      for (int q = 0; q < Q; ++q) {
+        const long k = chain.snap[static_cast<size_t>(j * Q + q)];
+        if (k < 0) continue;
+        const Eigen::VectorXd z = Wm * (ends[j][q] - su.xs);
+        const Eigen::Map<const Eigen::VectorXd> zk(&cloud.z[static_cast<size_t>(k * N)], N);
+        const double eta = std::abs(v[j]) * su.p[q] * G.col(k).dot(z - zk);
+        eta_signed += eta;
+        eta_abs += std::abs(eta);
+        const double dist = (z - zk).norm();
+        if (dist > 0.0) cand.push_back({std::abs(eta), j * Q + q, dist});
+      }
+    r["error_estimate"] = eta_signed;
+    r["error_indicator_sum"] = eta_abs;
+    rounds.push_back(r);
+    std::sort(cand.begin(), cand.end(), [](const Candidate& x, const Candidate& y) {
+      return x.eta != y.eta ? x.eta > y.eta : x.jq < y.jq;
+    });
+    const long add = std::max<long>(1, long(std::ceil(su.refine_fraction * double(K))));
+    long added = 0;
+    for (const Candidate& c : cand) {
+      if (added >= add) break;
+      if (long(nodes.size()) >= su.max_nodes) {
+        budget_reached = true;
+        break;
+      }
+      const Eigen::VectorXd& x = ends[c.jq / Q][c.jq % Q];
+      // a node added this round already halved this snap: skip it
+      if (nearest(tree, cloud, Wm * (x - su.xs)).second < 0.5 * c.dist) continue;
+      add_node(x);
+      ++added;
+    }
+    if (added == 0 || !explore(K, round + 1)) {
+      if (added > 0) return out;
+      break;
+    }
+  }
+  const long K = long(nodes.size());
+  const Eigen::VectorXd& b = chain.b;
+  const long fall_steps = chain.fall_steps, exits = chain.exits, snaps = chain.snaps;
+  const double snap_max = chain.snap_max, snap_sum = chain.snap_sum;
+  const auto& falls_by_label = chain.falls_by_label;
   out.entry["markov"] = sol[0][0];
   out.entry["markov_exit_probability"] = sol[1][0];
   out.entry["markov_states"] = K;
@@ -236,10 +392,12 @@ SampledChainResult sampled_chain(const Config& config, const Config& sweeps_conf
   out.entry["markov_fall_labels"] = falls_by_label;
   out.entry["markov_exit_transitions"] = exits;
   out.entry["sampled_generations"] = generation;
+  out.entry["sampled_rounds"] = rounds;
   out.entry["sampled_budget_reached"] = budget_reached;
   out.entry["sampled_budget_left_out"] = budget_left_out;
   out.entry["sampled_snap_mean"] = snaps > 0 ? snap_sum / double(snaps) : 0.0;
   out.entry["sampled_snap_max"] = snap_max;
+  out.entry["sampled_spacing"] = spacing;
   out.entry["start_walk_probability"] = b[0];
   out.complete = true;
   return out;

@@ -23,6 +23,9 @@ struct SampledChainSetup {
   double off_weight = 0.3;     // robustness.mfpt.spacing_own_weight
   double radius = 100.0;       // robustness.mfpt.radius
   long max_nodes = 100000;     // robustness.mfpt.max_nodes
+  long min_nodes = 0;          // robustness.mfpt.min_nodes
+  int refine_rounds = 0;       // robustness.mfpt.refine_rounds
+  double refine_fraction = 0.1;  // robustness.mfpt.refine_fraction
   std::string tag;             // the roughness's tag in the journals' names
 };
 
