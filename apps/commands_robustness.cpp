@@ -110,8 +110,8 @@ void print_text(const MeasureResult& r) {
         std::printf("  the chain's walks end where its stand-in state (on the mesh) falls with probability %.3g\n", p);
         if (p > 0.5)
           std::printf("  warning: most of the chain's walks end at its stand-ins' falls, not the walker's: the mesh "
-                      "does not represent this gait's states at this roughness; take the Monte Carlo figure, or the chain on "
-                      "sampled states (--set robustness.mfpt.chain=sampled; README: its spacing and cost on this gait)\n");
+                      "does not represent this gait's states at this roughness; take the Monte Carlo figure, or the default chain "
+                      "on sampled states (robustness.mfpt.chain=sampled; README: its figures on this gait)\n");
       }
       if (e.contains("projected_mc") && !e["projected_mc"].is_null()) {
         long stand_in = 0;

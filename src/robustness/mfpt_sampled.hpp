@@ -19,12 +19,12 @@ struct SampledChainSetup {
   Eigen::VectorXd bh;          // dP/dh at the cycle (landing height)
   double sd = 0.0;             // terrain height standard deviation
   std::vector<double> h, p;    // terrain nodes and their probabilities
-  double spacing = 0.15;       // robustness.mfpt.spacing
-  double off_weight = 0.3;     // robustness.mfpt.spacing_own_weight
+  double spacing = 0.5;        // robustness.mfpt.spacing
+  double off_weight = 0.1;     // robustness.mfpt.spacing_own_weight
   double radius = 100.0;       // robustness.mfpt.radius
-  long max_nodes = 100000;     // robustness.mfpt.max_nodes
+  long max_nodes = 200000;     // robustness.mfpt.max_nodes
   long min_nodes = 0;          // robustness.mfpt.min_nodes
-  int refine_rounds = 0;       // robustness.mfpt.refine_rounds
+  int refine_rounds = 8;       // robustness.mfpt.refine_rounds
   double refine_fraction = 0.1;  // robustness.mfpt.refine_fraction
   std::string tag;             // the roughness's tag in the journals' names
 };
