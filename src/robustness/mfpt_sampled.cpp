@@ -375,30 +375,23 @@ SampledChainResult sampled_chain(const Config& config, const Config& sweeps_conf
       add_node(x);
       ++added;
     }
-    if (added == 0 || !explore(K, round + 1)) {
-      if (added > 0) return out;
-      break;
-    }
+    if (added == 0) break;
+    if (!explore(K, round + 1)) return out;
   }
-  const long K = long(nodes.size());
-  const Eigen::VectorXd& b = chain.b;
-  const long fall_steps = chain.fall_steps, exits = chain.exits, snaps = chain.snaps;
-  const double snap_max = chain.snap_max, snap_sum = chain.snap_sum;
-  const auto& falls_by_label = chain.falls_by_label;
   out.entry["markov"] = sol[0][0];
   out.entry["markov_exit_probability"] = sol[1][0];
-  out.entry["markov_states"] = K;
-  out.entry["markov_fall_transitions"] = fall_steps;
-  out.entry["markov_fall_labels"] = falls_by_label;
-  out.entry["markov_exit_transitions"] = exits;
+  out.entry["markov_states"] = long(nodes.size());
+  out.entry["markov_fall_transitions"] = chain.fall_steps;
+  out.entry["markov_fall_labels"] = chain.falls_by_label;
+  out.entry["markov_exit_transitions"] = chain.exits;
   out.entry["sampled_generations"] = generation;
   out.entry["sampled_rounds"] = rounds;
   out.entry["sampled_budget_reached"] = budget_reached;
   out.entry["sampled_budget_left_out"] = budget_left_out;
-  out.entry["sampled_snap_mean"] = snaps > 0 ? snap_sum / double(snaps) : 0.0;
-  out.entry["sampled_snap_max"] = snap_max;
+  out.entry["sampled_snap_mean"] = chain.snaps > 0 ? chain.snap_sum / double(chain.snaps) : 0.0;
+  out.entry["sampled_snap_max"] = chain.snap_max;
   out.entry["sampled_spacing"] = spacing;
-  out.entry["start_walk_probability"] = b[0];
+  out.entry["start_walk_probability"] = chain.b[0];
   out.complete = true;
   return out;
 }
