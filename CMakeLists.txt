@@ -32,7 +32,12 @@ add_library(stridemap
   src/hybrid/planar_systems.cpp
   src/config/registry.cpp
   src/config/config.cpp
-  src/config/scenario.cpp
+  src/config/keys.cpp
+  src/registered_keys.cpp
+  src/scenario/scenario.cpp
+  src/scenario/model_options.cpp
+  src/scenario/control_options.cpp
+  src/scenario/integrator_options.cpp
   src/returnmap/return_map.cpp
   src/fixedpoint/fixed_point.cpp
   src/fixedpoint/design.cpp

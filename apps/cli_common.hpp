@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/scenario.hpp"
 #include "stridemap/diagrams/diagrams.hpp"
 
 namespace stridemap::cli {

@@ -4,7 +4,7 @@
 // single RHS shows the overhead over the unavoidable work. Run: build/bench_stride_map.
 #include <benchmark/benchmark.h>
 
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/scenario.hpp"
 #include "stridemap/fixedpoint/fixed_point.hpp"
 #include "stridemap/hybrid/simulator.hpp"
 #include "stridemap/report/stability_report.hpp"

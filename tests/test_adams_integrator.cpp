@@ -9,7 +9,7 @@
 
 #include <nvector/nvector_serial.h>
 
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/scenario.hpp"
 #include "stridemap/hybrid/adams_integrator.hpp"
 #include "stridemap/returnmap/return_map.hpp"
 

@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <variant>
 
 #include "stridemap/config/config.hpp"
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/model_options.hpp"
+#include "stridemap/scenario/scenario.hpp"
 
 using namespace stridemap;
 
@@ -117,4 +120,23 @@ TEST(Config, DefaultsAndShippedFiles) {
   EXPECT_EQ(s.model_type, "compass_gait");
   EXPECT_DOUBLE_EQ(std::get<CompassGaitSystem>(s.system).model().slope(), 0.0523598775598);
   EXPECT_EQ(s.map, "step");
+}
+
+// The registry is gathered from the layers' key groups: every key once, and docs/config.md is its table.
+TEST(KeyRegistry, DocsConfigMdIsTheGeneratedTable) {
+  std::ifstream in(std::string(STRIDEMAP_SOURCE_DIR) + "/docs/config.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find(parameter_table_markdown()), std::string::npos)
+      << "docs/config.md is stale: regenerate it with `stridemap keys --markdown`";
+}
+
+TEST(KeyRegistry, EffectiveTextListsTheGroupsKeysWithValuesOrDefaults) {
+  Config c = Config::from_yaml_text("model: {type: compass_gait, hip_mass: 12}\n");
+  const std::string text = effective_text(c, {model_keys()});
+  EXPECT_NE(text.find("model.hip_mass=12\n"), std::string::npos);
+  EXPECT_NE(text.find("model.leg_mass=5\n"), std::string::npos);
+  EXPECT_EQ(text.find("integrator."), std::string::npos);
+  c.set("integrator.rtol=1e-8");
+  EXPECT_EQ(effective_text(c, {model_keys()}), text);  // a key outside the groups does not change it
 }

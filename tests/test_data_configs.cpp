@@ -7,7 +7,7 @@
 
 #include <map>
 
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/scenario.hpp"
 #include "stridemap/hybrid/walk.hpp"
 #include "stridemap/report/stability_report.hpp"
 

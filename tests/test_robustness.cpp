@@ -15,7 +15,7 @@
 #include <unistd.h>
 
 #include "stridemap/config/config.hpp"
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/scenario.hpp"
 #include "stridemap/hybrid/simulator.hpp"
 #include "stridemap/hybrid/walk.hpp"
 #include "stridemap/robustness/disturbance.hpp"

@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include "stridemap/config/config.hpp"
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/scenario.hpp"
 #include "stridemap/robustness/along.hpp"
 #include "stridemap/robustness/disturbance.hpp"
 #include "stridemap/robustness/measures.hpp"

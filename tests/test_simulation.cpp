@@ -11,7 +11,7 @@
 #include <string>
 
 #include "stridemap/config/config.hpp"
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/scenario.hpp"
 #include "stridemap/hybrid/biped3d_system.hpp"
 #include "stridemap/hybrid/planar_systems.hpp"
 #include "stridemap/hybrid/simulator.hpp"

@@ -3,7 +3,7 @@
 // (sensitivities and saltation matrices, hybrid/simulator.hpp) and of the mirror.
 #include "stridemap/returnmap/return_map.hpp"
 
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/scenario.hpp"
 #include "stridemap/hybrid/simulator.hpp"
 #include "stridemap/returnmap/step_summary.hpp"
 

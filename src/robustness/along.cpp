@@ -9,12 +9,26 @@
 #include <map>
 #include <optional>
 
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/scenario.hpp"
 #include "stridemap/continuation/continuation.hpp"
 #include "stridemap/robustness/disturbance.hpp"
 #include "stridemap/robustness/walker.hpp"
 
 namespace stridemap {
+
+KeyGroup along_keys() {
+  return {
+        string_key("robustness.along.key", "", {},
+            "continue the limit cycle in this numeric key and run the measure at robustness.along.count values "
+            "from robustness.along.from to robustness.along.to (empty: the measure at the config alone)"),
+        without_default(ParamSpec{"robustness.along.from", ParamType::kNumber, "units of the key", "the key's config value", -1e300,
+                  1e300, {}, "first value of robustness.along.key (within the key's bounds)"}),
+        without_default(ParamSpec{"robustness.along.to", ParamType::kNumber, "units of the key", "none (required)", -1e300, 1e300, {},
+                  "last value of robustness.along.key (within the key's bounds)"}),
+        integer_key("robustness.along.count", 5, 1, 10000,
+            "number of equally spaced values of robustness.along.key, both ends included"),
+  };
+}
 
 using nlohmann::json;
 

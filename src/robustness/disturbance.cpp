@@ -6,6 +6,41 @@
 
 namespace stridemap {
 
+KeyGroup disturbance_keys() {
+  return {
+        number_key("disturbance.push.magnitude", "N s", 0.0, 0.0, 1e4,
+            "impulse of a push on the pelvis midpoint (biped3d) or the hip (compass_gait); 0: no push"),
+        vector_key("disturbance.push.direction", "-", "[1, 0, 0]", -1.0, 1.0,
+            "push direction in the step's ground frame (x forward/downhill, y left, z up), normalised; planar: y = 0"),
+        integer_key("disturbance.push.step", 0, 0, 1e7, "index of the pushed step (0: the first step walked)"),
+        number_key("disturbance.push.phase", "-", 0.5, 0.0, 1.0, "push time as a fraction of the nominal step time"),
+        number_key("disturbance.push.nominal_step_time", "s", 0.0, 0.0, 1e4,
+            "step time the phase refers to; 0: the mean step time of the limit cycle found from initial.q, initial.qd"),
+        number_key("disturbance.height.change", "m", 0.0, -0.5, 0.5,
+            "the heel strike ending step disturbance.height.step lands this much higher (step up > 0; "
+            "simplest_walker: leg lengths)"),
+        integer_key("disturbance.height.step", 0, 0, 1e7, "index of the step that ends on the changed ground height"),
+        number_key("disturbance.slope.change", "rad", 0.0, -0.3, 0.3,
+            "from step disturbance.slope.step on, the ground slope is ground.slope + this (downhill positive)"),
+        integer_key("disturbance.slope.step", 0, 0, 1e7, "first step walked on the changed slope"),
+        number_key("disturbance.terrain.height_sd", "m", 0.0, 0.0, 0.5,
+            "random terrain: standard deviation of each step's landing height relative to the stance foot"),
+        number_key("disturbance.terrain.slope_sd", "rad", 0.0, 0.0, 0.2,
+            "random terrain: standard deviation of each step's slope offset from ground.slope"),
+        string_key("disturbance.terrain.distribution", "normal", {"normal", "uniform"},
+            "distribution of the random terrain (uniform: the same standard deviation)"),
+        integer_key("disturbance.terrain.first_step", 0, 0, 1e7, "random terrain from this step on (flat before)"),
+        integer_key("disturbance.seed", 1, 0, 9007199254740992.0,
+            "seed of every sample's random streams: std::mt19937_64 seeded by a hash of (seed, sample, stream)"),
+        vector_key("disturbance.torque.noise_sd", "N m", "[0, 0, 0]", 0.0, 1e6,
+            "biped3d torque noise: per step and joint a constant offset, normal with this standard deviation"),
+        vector_key("disturbance.sensor.q_sd", "rad", "[0, 0, 0]", 0.0, 1.0,
+            "biped3d sensor noise: per step a constant offset of the q1, q2, q3 the controller sees"),
+        vector_key("disturbance.sensor.qd_sd", "rad/s", "[0, 0, 0]", 0.0, 10.0,
+            "biped3d sensor noise: per step a constant offset of the qd1, qd2, qd3 the controller sees"),
+  };
+}
+
 namespace {
 Eigen::Vector3d vector3(const Config& c, const std::string& key, const Eigen::Vector3d& def) {
   if (!c.has(key)) return def;

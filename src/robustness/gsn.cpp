@@ -139,3 +139,19 @@ MeasureResult run_gsn(const Config& config, const SweepOptions&, const GaitRefer
 }
 
 }  // namespace stridemap::robustness_detail
+
+namespace stridemap {
+
+KeyGroup gsn_keys() {
+  return {
+        string_key("robustness.gsn.disturbance", "push", {"push", "height"},
+            "gait sensitivity norm input: the configured push (direction, phase, step) or a landing height"),
+        integer_key("robustness.gsn.steps", 40, 1, 1e5, "gait sensitivity norm: steps summed after the disturbance"),
+        number_key("robustness.gsn.epsilon", "N s or m", 1e-4, 1e-12, 1.0,
+            "gait sensitivity norm: size of the simulated disturbance that checks the linearisation"),
+        number_key("robustness.gsn.fd_step", "-", 1e-6, 1e-12, 1e-2,
+            "gait sensitivity norm: central-difference step for indicator gradients and the input vector"),
+  };
+}
+
+}  // namespace stridemap

@@ -10,6 +10,36 @@
 
 namespace stridemap {
 
+KeyGroup measure_keys() {
+  return {
+        integer_key("robustness.steps", 20, 1, 1e7,
+            "steps a walk must complete to survive (survival, recovery, push_map, push_limit, basin)"),
+        integer_key("robustness.samples", 1, 1, 1e8, "survival, recovery: number of samples, each with its own random streams"),
+        string_key("robustness.start", "cycle", {"cycle", "initial"},
+            "walks start on the limit cycle found from initial.q, initial.qd, or at that initial state itself"),
+        vector_key("robustness.phases", "-", "[0.1, 0.3, 0.5, 0.7, 0.9]", 0.0, 0.99,
+            "push phases (fractions of the nominal step time) of push_limit and push_map"),
+        string_list_key("robustness.directions", "[forward, backward, left, right]",
+                        {"forward", "backward", "left", "right", "up", "down", "configured"},
+                  "push_limit directions; configured: disturbance.push.direction; planar models: no left, right"),
+        number_key("robustness.push_limit.start", "N s", 1.0, 1e-9, 1e5, "push_limit: first push tried, doubled until a fall"),
+        number_key("robustness.push_limit.max", "N s", 1000.0, 1e-9, 1e6, "push_limit: largest push tried"),
+        number_key("robustness.push_limit.rtol", "-", 0.002, 1e-9, 0.5,
+            "push_limit: bisection ends when (fall - survived) <= rtol * fall"),
+        vector_key("robustness.push_map.magnitudes", "N s", "[0, 5, 10, 15, 20, 25, 30]", 0.0, 1e6,
+            "push_map: push magnitudes (along disturbance.push.direction), one map column each"),
+        number_key("robustness.recovery.tolerance", "-", 1e-3, 1e-14, 10.0,
+            "recovered: the post-impact state stays within this max-norm distance of the cycle's"),
+        string_list_key("robustness.basin.axes", "first two coordinates",
+                        {"q1", "q2", "q3", "qd1", "qd2", "qd3", "q_stance", "q_hip", "qd_stance", "qd_hip", "theta", "phi",
+                   "theta_dot", "phi_dot"},
+                  "basin: the two coordinates (of model.type's) perturbed from the cycle's post-impact state"),
+        vector_key("robustness.basin.range", "rad, rad/s", "[-0.05, 0.05, -0.2, 0.2]", -100, 100,
+            "basin: perturbation ranges lo1, hi1, lo2, hi2 along the two axes"),
+        integer_key("robustness.basin.cells", 21, 1, 10000, "basin: grid points per axis"),
+  };
+}
+
 using namespace robustness_detail;
 
 namespace robustness_detail {

@@ -1279,3 +1279,85 @@ MeasureResult run_mfpt(const Config& config, const SweepOptions& base, const Gai
 }
 
 }  // namespace stridemap::robustness_detail
+
+namespace stridemap {
+
+KeyGroup mfpt_keys() {
+  return {
+        vector_key("robustness.mfpt.roughness", "m", "[disturbance.terrain.height_sd]", 0.0, 0.5,
+            "mfpt: terrain height standard deviations to evaluate (first-passage time against roughness)"),
+        integer_key("robustness.mfpt.samples", 400, 2, 1e8, "mfpt: Monte Carlo walks per roughness"),
+        integer_key("robustness.mfpt.max_steps", 20000, 1, 1e9, "mfpt: a Monte Carlo walk still walking is censored here"),
+        number_key("robustness.mfpt.confidence", "-", 0.95, 0.5, 0.9999, "mfpt: confidence level of the Monte Carlo interval"),
+        string_key("robustness.mfpt.chain", "sampled", {"mesh", "sampled"},
+            "mfpt: the Markov chain's states: a mesh over the cycle's slowest modes (stand-ins on its plane), or "
+            "sampled true post-impact states, each step exact and its end state snapped to the nearest one "
+            "(robustness.mfpt.spacing)"),
+        number_key("robustness.mfpt.radius", "-", 100.0, 0.5, 1e6,
+            "mfpt, chain sampled: end states further from the cycle than this (in standard deviations of the "
+            "linearised stationary spread, each direction's variance floored at 1% of the largest) do not become nodes"),
+        number_key("robustness.mfpt.spacing", "-", 0.5, 1e-3, 10,
+            "mfpt, chain sampled: node spacing, in standard deviations of the next state's linearised spread "
+            "(a snap to a node moves the next state by at most this much)"),
+        number_key("robustness.mfpt.spacing_own_weight", "-", 0.1, 0.0, 10,
+            "mfpt, chain sampled: weight of the state's own deviation in the snapping metric, beside the next "
+            "state's (the directions a step forgets at first order still act at second order)"),
+        string_key("robustness.mfpt.mc_terrain", "continuous", {"continuous", "nodes"},
+            "mfpt: the Monte Carlo's landing heights: drawn from the terrain distribution, or each draw replaced by "
+            "its bin's terrain node (the chain's own terrain, same streams: separates the chain's discretisation "
+            "from the terrain's)"),
+        integer_key("robustness.mfpt.max_nodes", 200000, 1, 1e8,
+                "mfpt, chain sampled: most nodes; end states left further than the spacing from every node end "
+                "the chain's walk (markov_exit_probability)"),
+        integer_key("robustness.mfpt.min_nodes", 20000, 0, 1e8,
+                "mfpt, chain sampled: fewest nodes before refinement: while the exploration gives fewer, the spacing "
+                "shrinks by a factor 0.8 and the end states already stepped are covered at it"),
+        integer_key("robustness.mfpt.refine_rounds", 8, 0, 1000,
+                "mfpt, chain sampled: rounds of refinement after the exploration: each adds, as nodes, the end "
+                "states of the snaps that carry the largest first-order share of the chain's error"),
+        number_key("robustness.mfpt.refine_fraction", "-", 0.1, 1e-6, 10,
+            "mfpt, chain sampled: nodes each refinement round adds, as a fraction of the nodes it starts with"),
+        integer_key("robustness.mfpt.mesh_dims", 0, 0, 3,
+                "mfpt: Markov mesh dimension: the coordinates of the modes it spans, by modulus (a real multiplier: "
+                "one, a complex pair: two); 0: the dominant mode's. Spanning every mode a step remembers makes "
+                "the reduction exact (compass gait: 3)"),
+        integer_key("robustness.mfpt.mesh", 51, 3, 2001,
+                "mfpt: Markov mesh points per axis of the dominant mode (odd: one on the cycle)"),
+        number_key("robustness.mfpt.mesh_sigmas_minor", "-", 0.0, 0.0, 100,
+            "mfpt: mesh half-width along the modes after the dominant one, in standard deviations of their linearised stationary spread (0: robustness.mfpt.mesh_sigmas)"),
+        integer_key("robustness.mfpt.mesh_minor", 0, 0, 2001,
+                "mfpt: Markov mesh points per axis of the modes after the dominant one (mesh_dims beyond it; 0: as robustness.mfpt.mesh)"),
+        number_key("robustness.mfpt.mesh_sigmas", "-", 8.0, 0.5, 100,
+            "mfpt: mesh half-width in standard deviations of the linearised stationary spread (outside: a fall)"),
+        integer_key("robustness.mfpt.terrain_nodes", 41, 2, 1001,
+            "mfpt: equal-probability bins (represented as robustness.mfpt.node_placement says) that discretise "
+            "the terrain in the Markov chain (its error falls as 1/Q: about 30/Q steps on both walkers measured)"),
+        integer_key("robustness.mfpt.terrain_tail_bins", 4, 2, 100,
+                "mfpt, terrain_bins split_tails: bins each outer equal-probability bin is cut into (equal widths out to "
+                "robustness.mfpt.terrain_tail_sd, then the rest of the tail)"),
+        string_key("robustness.mfpt.terrain_bins", "auto", {"auto", "equal_probability", "split_tails"},
+            "mfpt: the chain's terrain bins: Q of equal probability, or (normal heights, chain sampled) those with each "
+            "outer bin cut into robustness.mfpt.terrain_tail_bins, each with its probability (represents the tails that "
+            "equal-probability bins cut off at about 2 sd: the paper's controlled gait falls from them); auto: "
+            "split_tails with the sampled chain, equal_probability with the mesh chain"),
+        number_key("robustness.mfpt.terrain_tail_sd", "-", 4.0, 0.5, 20,
+            "mfpt, terrain_bins split_tails: the split outer bins reach out to this many standard deviations, the last one beyond"),
+        string_key("robustness.mfpt.interpolation", "cubic", {"linear", "cubic"},
+            "mfpt: how the Markov chain spreads a step's end state over the mesh: (bi)linear weights (a "
+            "probability, but adds spread), or cubic convolution (Keys, exact for quadratics; weights may be negative)"),
+        integer_key("robustness.mfpt.projected_samples", 0, 0, 1e8,
+            "mfpt: walks of a Monte Carlo that applies the chain's reduction before every step (0: none); separates the chain's reduction error from its discretisation"),
+        string_key("robustness.mfpt.reduction", "image", {"image", "spectral", "regression"},
+            "mfpt: which chain state a step's end state goes to: the one whose stand-in's image has the end state's mesh coordinates (image; the spectral one where no stand-in in the mesh has), the projection of the state the step started from (spectral: compass gait 8% low), or that with the dropped modes at their linearised conditional mean (regression: the error changes sign)"),
+        string_key("robustness.mfpt.node_placement", "variance_matched", {"variance_matched", "conditional_mean"},
+            "mfpt: heights of the Markov chain's terrain nodes: the equal-probability bins' conditional means scaled "
+            "so their variance is the terrain's, or the conditional means themselves (they lose the within-bin "
+            "variance, 3.6% at 11 nodes: the chain falls too rarely)"),
+        string_key("robustness.mfpt.fall_probability", "nodes", {"nodes", "thresholds"},
+            "mfpt: a Markov state's fall probability: the fraction of its terrain nodes that fall, or the exact "
+            "terrain probability outside the step's fall thresholds in the landing height (an extra sweep, "
+            "bisection to 1e-3 sd; measured to change the first-passage time by 0.1-1.4%)"),
+  };
+}
+
+}  // namespace stridemap

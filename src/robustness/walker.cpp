@@ -3,7 +3,7 @@
 
 #include <stdexcept>
 
-#include "stridemap/config/scenario.hpp"
+#include "stridemap/scenario/scenario.hpp"
 #include "stridemap/fixedpoint/fixed_point.hpp"
 #include "stridemap/floquet/floquet.hpp"
 #include "stridemap/hybrid/simulator.hpp"

@@ -42,8 +42,12 @@
 
 #include "stridemap/config/config.hpp"
 #include "stridemap/robustness/measures.hpp"
+#include "stridemap/config/keys.hpp"
 
 namespace stridemap {
+
+// The robustness.along.* keys.
+KeyGroup along_keys();
 
 struct AlongSpec {
   std::string key;

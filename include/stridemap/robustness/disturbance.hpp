@@ -20,8 +20,12 @@
 
 #include "stridemap/config/config.hpp"
 #include "stridemap/hybrid/disturbance.hpp"
+#include "stridemap/config/keys.hpp"
 
 namespace stridemap {
+
+// The disturbance.* keys read here (push, height, slope, terrain, seed, controller noise).
+KeyGroup disturbance_keys();
 
 struct PushSpec {
   double magnitude = 0.0;                              // [N s]

@@ -31,8 +31,14 @@
 #include "stridemap/config/config.hpp"
 #include "stridemap/robustness/sweep.hpp"
 #include "stridemap/robustness/walker.hpp"
+#include "stridemap/config/keys.hpp"
 
 namespace stridemap {
+
+// The robustness.* keys of the measures: the shared and per-measure ones, the gait sensitivity norm's, the first-passage time's.
+KeyGroup measure_keys();
+KeyGroup gsn_keys();
+KeyGroup mfpt_keys();
 
 struct MeasureResult {
   std::string measure;

@@ -1,16 +1,18 @@
 // From a validated Config to the objects that run: the hybrid system (model + control + falls), the
 // initial state, the integrator options and the return-map choice. All model-dependent checks
-// (vector lengths, l1 = l3 for biped3d's mirror) happen here, with messages naming the key.
+// (vector lengths, l1 = l3 for biped3d's mirror) happen here or in the options the scenario reads,
+// with messages naming the key.
 #pragma once
 
 #include <Eigen/Dense>
 #include <string>
 #include <variant>
 
-#include "stridemap/config/config.hpp"
+#include "stridemap/config/keys.hpp"
 #include "stridemap/hybrid/biped3d_system.hpp"
 #include "stridemap/hybrid/cvodes_integrator.hpp"
 #include "stridemap/hybrid/planar_systems.hpp"
+#include "stridemap/scenario/control_options.hpp"
 
 namespace stridemap {
 
@@ -31,6 +33,12 @@ struct Scenario {
 };
 
 Scenario build_scenario(const Config& config);
-Biped3dControl build_biped3d_control(const Config& config);
+
+// The keys the scenario itself reads: initial state, simulate, falls, section, biped3d's plant mismatch
+// and torque limits.
+KeyGroup scenario_keys();
+// Every key group a Scenario is built from (model, control, integrator, scenario_keys): what a resumable
+// run that depends on the walker fingerprints (config/keys.hpp effective_text).
+std::vector<KeyGroup> scenario_key_groups();
 
 }  // namespace stridemap
