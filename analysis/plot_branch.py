@@ -75,6 +75,11 @@ def main():
     ax.legend(fontsize=8)
     ax.set_title("branches: solid stable, dashed unstable", fontsize=9)
     am.set_ylabel("|multipliers|")
+    # the branch's own name for its parameter (the CSV's first column is only "param")
+    branch_json = os.path.join(a.dir, "branch.json")
+    if os.path.exists(branch_json):
+        with open(branch_json) as f:
+            param = json.load(f).get("branch", {}).get("parameter", param)
     am.set_xlabel(param)
     am.grid(alpha=0.3)
     fig.tight_layout()
