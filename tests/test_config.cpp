@@ -140,3 +140,58 @@ TEST(KeyRegistry, EffectiveTextListsTheGroupsKeysWithValuesOrDefaults) {
   c.set("integrator.rtol=1e-8");
   EXPECT_EQ(effective_text(c, {model_keys()}), text);  // a key outside the groups does not change it
 }
+
+// Hostile or malformed config files: a ConfigError that names the key or the cause, never a crash,
+// a hang or "the last one wins" (issue 16).
+namespace {
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+}  // namespace
+
+TEST(ConfigFile, SelfReferencingAliasIsAnErrorNotAStackOverflow) {
+  const std::string msg = config_error([] { Config::from_yaml_text("a: &x\n  b: *x\n"); });
+  EXPECT_TRUE(contains(msg, "alias")) << msg;
+}
+
+TEST(ConfigFile, KeysGivenTwiceAreNamed) {
+  EXPECT_TRUE(contains(config_error([] { Config::from_yaml_text("ground:\n  slope: 0.01\n  slope: 0.02\n"); }),
+                       "ground.slope: given twice"));
+  EXPECT_TRUE(contains(config_error([] { Config::from_yaml_text("model: {type: compass_gait}\nmodel: {a: 0.4}\n"); }),
+                       "model: given twice"));
+  EXPECT_TRUE(contains(config_error([] { Config::from_yaml_text("ground.slope: 0.01\nground:\n  slope: 0.02\n"); }),
+                       "ground.slope: given twice"));
+  EXPECT_TRUE(contains(config_error([] { Config::from_yaml_text("model: {type: compass_gait}\n---\nground: {slope: 0}\n"); }),
+                       "second YAML document"));
+}
+
+TEST(ConfigFile, KeyOfAnotherModelIsNamed) {
+  const Config c = Config::from_yaml_text("model: {type: compass_gait, m1: 5}\n");
+  const std::string msg = config_error([&] { build_scenario(c); });
+  EXPECT_TRUE(contains(msg, "model.m1: does not apply to model.type compass_gait")) << msg;
+  EXPECT_TRUE(contains(msg, "model.leg_mass")) << msg;
+  const Config d = Config::from_yaml_text("model: {type: simplest_walker}\ncontrol: {energy_feedback: {zeta: 3}}\n");
+  EXPECT_TRUE(contains(config_error([&] { build_scenario(d); }), "control.energy_feedback.zeta"));
+}
+
+TEST(ConfigFile, EmptyDirectoryDeviceAndHugeFilesAreRefusedBeforeAnyWork) {
+  EXPECT_TRUE(contains(config_error([] { Config::from_file(write_temp("empty.yaml", "")); }), "model.type: required"));
+  EXPECT_TRUE(contains(config_error([] { Config::from_file(write_temp("comments.yaml", "# nothing\n")); }),
+                       "model.type: required"));
+  EXPECT_TRUE(contains(config_error([] { Config::from_file(::testing::TempDir()); }), "a directory"));
+  EXPECT_TRUE(contains(config_error([] { Config::from_file("/dev/zero"); }), "not a regular file"));
+  EXPECT_TRUE(contains(config_error([] { Config::from_file(write_temp("big.yaml", std::string(2 << 20, '#'))); }),
+                       "bytes (at most"));
+}
+
+TEST(ConfigFile, NonScalarLongKeysAndHugeListsAreNamed) {
+  EXPECT_TRUE(contains(config_error([] { Config::from_yaml_text("? [a, b]\n: 1\n"); }), "is not a name"));
+  EXPECT_TRUE(contains(config_error([] { Config::from_yaml_text(std::string(300, 'k') + ": 1\n"); }),
+                       "300 characters long"));
+  std::string list = "initial:\n  q: [";
+  for (int i = 0; i < 20000; ++i) list += i ? ",0" : "0";
+  list += "]\n";
+  EXPECT_TRUE(contains(config_error([&] { Config::from_yaml_text(list); }), "initial.q: a list of 20000 values"));
+}

@@ -3,7 +3,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -65,15 +69,43 @@ ConfigValue node_to_value(const std::string& key, const YAML::Node& n) {
   throw ConfigError(key + ": unsupported type");
 }
 
-void flatten(const YAML::Node& node, const std::string& prefix, std::map<std::string, YAML::Node>& out) {
+// Limits that keep a hostile file from exhausting the stack or the memory; a real config is far inside.
+constexpr int kMaxNesting = 8;           // sections within sections (the deepest key has 4 parts)
+constexpr size_t kMaxKeyLength = 200;    // characters of one key
+constexpr size_t kMaxListLength = 10000; // values of one list
+constexpr long kMaxFileBytes = 1 << 20;  // a config file
+
+std::string line_of(const YAML::Node& n) { return "line " + std::to_string(n.Mark().line + 1); }
+
+// Flattens nested maps to dotted keys. A key given twice (twice in one map, or once dotted and once
+// nested) is an error naming it, never "the last one wins"; so is nesting deeper than any key has,
+// which is what a self-referencing alias (a: &x {b: *x}) becomes.
+void flatten(const YAML::Node& node, const std::string& prefix, std::map<std::string, YAML::Node>& out, int depth) {
   if (node.IsMap()) {
+    if (depth > kMaxNesting)
+      throw ConfigError(prefix + ": sections nested more than " + std::to_string(kMaxNesting) +
+                        " deep (a self-referencing YAML alias?)");
+    std::map<std::string, std::string> seen;  // key -> where it was given
     for (const auto& kv : node) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar())
+        throw ConfigError((prefix.empty() ? std::string("config") : prefix) + ": a key at " + line_of(kv.first) +
+                          " is not a name (a list or a map used as a key)");
+      const std::string k = kv.first.Scalar();
+      if (k.size() > kMaxKeyLength)
+        throw ConfigError("a key at " + line_of(kv.first) + " is " + std::to_string(k.size()) +
+                          " characters long (the longest allowed is " + std::to_string(kMaxKeyLength) + ")");
       const std::string key = prefix.empty() ? k : prefix + "." + k;
+      if (!seen.emplace(k, line_of(kv.first)).second)
+        throw ConfigError(key + ": given twice (" + seen[k] + " and " + line_of(kv.first) + ")");
       // a map value is a section unless the key itself is a parameter
       if (kv.second.IsMap() && !find_parameter(key)) {
-        flatten(kv.second, key, out);
+        flatten(kv.second, key, out, depth + 1);
       } else {
+        if (out.count(key))
+          throw ConfigError(key + ": given twice (as a dotted key and in a section, " + line_of(kv.first) + ")");
+        if (kv.second.IsSequence() && kv.second.size() > kMaxListLength)
+          throw ConfigError(key + ": a list of " + std::to_string(kv.second.size()) + " values (at most " +
+                            std::to_string(kMaxListLength) + ")");
         out[key] = kv.second;
       }
     }
@@ -153,14 +185,18 @@ void Config::validate(const std::string& key, ConfigValue& v) const {
 Config Config::from_yaml_text(const std::string& text, const std::string& origin) {
   Config c;
   c.origin_ = origin;
-  YAML::Node root;
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(origin + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  if (documents.size() > 1)
+    throw ConfigError(origin + ": a second YAML document at " + line_of(documents[1]) +
+                      " ('---'): a config is one document");
+  const YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
   std::map<std::string, YAML::Node> flat;
-  flatten(root, "", flat);
+  flatten(root, "", flat, 0);
   for (const auto& [key, node] : flat) {
     ConfigValue v = node_to_value(key, node);
     c.validate(key, v);
@@ -170,11 +206,28 @@ Config Config::from_yaml_text(const std::string& text, const std::string& origin
 }
 
 Config Config::from_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw ConfigError("cannot read config file '" + path + "': " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    throw ConfigError("config file '" + path + "' is not a regular file (" +
+                      (S_ISDIR(st.st_mode) ? "a directory" : "a device, pipe or socket") + ")");
+  if (st.st_size > kMaxFileBytes)
+    throw ConfigError("config file '" + path + "' is " + std::to_string(st.st_size) + " bytes (at most " +
+                      std::to_string(kMaxFileBytes) + ")");
   std::ifstream in(path);
   if (!in) throw ConfigError("cannot read config file '" + path + "'");
   std::stringstream ss;
   ss << in.rdbuf();
-  return from_yaml_text(ss.str(), path);
+  Config c = from_yaml_text(ss.str(), path);
+  // An empty file (or one of comments only) would otherwise silently run the default walker.
+  for (const ParamSpec& p : parameter_table())
+    if (p.required && !c.has(p.key)) {
+      std::string choices;
+      for (size_t i = 0; i < p.choices.size(); ++i) choices += (i ? " | " : "") + p.choices[i];
+      throw ConfigError(p.key + ": required, and config file '" + path + "' does not set it" +
+                        (choices.empty() ? "" : " (" + choices + ")"));
+    }
+  return c;
 }
 
 void Config::set(const std::string& assignment) {

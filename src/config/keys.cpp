@@ -42,6 +42,11 @@ ParamSpec without_default(ParamSpec spec) {
   return spec;
 }
 
+ParamSpec required_in_file(ParamSpec spec) {
+  spec.required = true;
+  return spec;
+}
+
 std::string effective_text(const Config& config, const std::vector<KeyGroup>& groups) {
   std::string text;
   for (const KeyGroup& g : groups)

@@ -2,14 +2,16 @@
 // gives biped3d's defaults; the compass gait's are Goswami's.
 #include "stridemap/scenario/model_options.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace stridemap {
 
 KeyGroup model_keys() {
   return {
-        string_key("model.type", "biped3d", {"biped3d", "compass_gait", "simplest_walker"},
-            "walking model: the paper's 3D biped, the planar compass gait, or Garcia's simplest walker"),
+        required_in_file(string_key("model.type", "biped3d", {"biped3d", "compass_gait", "simplest_walker"},
+            "walking model: the paper's 3D biped, the planar compass gait, or Garcia's simplest walker (required in a config file)")),
         number_key("model.m1", "kg", 5.0, 1e-6, 1e4, "biped3d: stance-leg point mass at the leg midpoint (Table I)"),
         number_key("model.m2", "kg", 10.0, 1e-6, 1e4, "biped3d: pelvis point mass at the pelvis midpoint (Table I)"),
         number_key("model.m3", "kg", 5.0, 1e-6, 1e4, "biped3d: swing-leg point mass at the leg midpoint (Table I)"),
@@ -27,9 +29,28 @@ KeyGroup model_keys() {
   };
 }
 
+namespace {
+// The model.* keys each model reads: a key of another model's is an error, not silently ignored.
+const std::vector<std::string>& keys_of_model(const std::string& type) {
+  static const std::map<std::string, std::vector<std::string>> keys = {
+      {"biped3d", {"model.m1", "model.m2", "model.m3", "model.l1", "model.l2", "model.l3", "model.g"}},
+      {"compass_gait", {"model.leg_mass", "model.hip_mass", "model.a", "model.b", "model.g"}},
+      {"simplest_walker", {}}};
+  return keys.at(type);
+}
+}  // namespace
+
 ModelOptions ModelOptions::from_config(const Config& c) {
   ModelOptions o;
   o.type = c.string("model.type");
+  const std::vector<std::string>& own = keys_of_model(o.type);
+  for (const std::string& key : c.keys())
+    if (key.rfind("model.", 0) == 0 && key != "model.type" && std::find(own.begin(), own.end(), key) == own.end()) {
+      std::string list;
+      for (const std::string& k : own) list += (list.empty() ? "" : ", ") + k;
+      throw ConfigError(key + ": does not apply to model.type " + o.type + " (its keys: " +
+                        (list.empty() ? "none; the slope is ground.slope" : list) + ")");
+    }
   o.slope = c.number("ground.slope");
   Biped3dParams& p = o.biped3d;
   p.m1 = c.number("model.m1");

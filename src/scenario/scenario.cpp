@@ -88,6 +88,9 @@ Scenario build_scenario(const Config& c) {
   } else {
     if (!c.string_list("control.terms").empty())
       throw ConfigError("control.terms: the control terms act on biped3d only (model.type is " + s.model_type + ")");
+    for (const std::string& key : c.keys())
+      if (key.rfind("control.", 0) == 0)
+        throw ConfigError(key + ": the controller acts on biped3d only (model.type is " + s.model_type + ")");
     for (const char* key : {"disturbance.plant.mass_scale", "disturbance.plant.length_scale", "disturbance.torque.limit",
                             "disturbance.torque.noise_sd", "disturbance.sensor.q_sd", "disturbance.sensor.qd_sd"})
       if (c.has(key))

@@ -28,6 +28,7 @@ struct ParamSpec {
   std::vector<std::string> choices;  // for strings and string lists
   std::string doc;
   bool has_default = true;
+  bool required = false;  // a config file must set it (Config::from_file)
 };
 
 // The full table of keys (config/registry.cpp).

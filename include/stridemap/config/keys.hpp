@@ -23,6 +23,8 @@ ParamSpec string_list_key(std::string key, std::string default_text, std::vector
                           std::string doc);
 // The key has no default: reading it unset is an error or its reader supplies a model-dependent value.
 ParamSpec without_default(ParamSpec spec);
+// Every config file must set the key (Config::from_file; a text or a --set config may leave it at its default).
+ParamSpec required_in_file(ParamSpec spec);
 
 // "key=value" lines, one per key of the groups in their order, each with the config's value or its
 // default: the text a resumable run's fingerprint hashes, so that exactly the keys the run reads can
