@@ -38,9 +38,13 @@ add_library(stridemap
   src/fixedpoint/design.cpp
   src/floquet/floquet.cpp
   src/report/stability_report.cpp
+  src/parallel/hash.cpp
+  src/parallel/seeds.cpp
+  src/parallel/work_list.cpp
+  src/parallel/journal.cpp
+  src/parallel/journalled_run.cpp
   src/robustness/disturbance.cpp
   src/robustness/walker.cpp
-  src/robustness/sweep.cpp
   src/robustness/measures.cpp
   src/robustness/gsn.cpp
   src/robustness/mfpt.cpp

@@ -20,6 +20,7 @@
 
 #include "stridemap/config/config.hpp"
 #include "stridemap/hybrid/disturbance.hpp"
+#include "stridemap/parallel/seeds.hpp"
 
 namespace stridemap {
 
@@ -58,9 +59,7 @@ struct DisturbanceSpec {
 // pushes on planar models, a zero direction, controller noise on passive models).
 DisturbanceSpec disturbance_spec(const Config& config);
 
-// splitmix64 (Steele, Lea, Flood 2014), the seed hash.
-std::uint64_t splitmix64(std::uint64_t x);
-std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t sample, std::uint64_t stream);
+// The seed hash, splitmix64 of (seed, sample, stream): stream_seed in parallel/seeds.hpp.
 
 // One random stream: uniform on [0, 1) from the top 53 bits, normal by Box-Muller (both deviates used).
 class RandomStream {
