@@ -2,16 +2,13 @@
 #include "stridemap/diagrams/bifurcation_curves.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <sstream>
-#include <thread>
 #include <tuple>
 
 #include "stridemap/continuation/parametric_map.hpp"
+#include "stridemap/parallel/work_list.hpp"
 #include "stridemap/returnmap/return_map.hpp"
 
 namespace stridemap {
@@ -219,43 +216,14 @@ BifurcationCurves bifurcation_curves(const Config& config, const GridAxis& ax, c
   BifurcationCurves out;
   out.x_key = ax.key;
   out.y_key = ay.key;
-  out.rows.resize(ay.n);
-  std::vector<std::exception_ptr> errors(ay.n);
-  std::atomic<int> next{0}, done{0};
-  auto work = [&]() {
-    for (int j = next++; j < ay.n; j = next++) {
-      try {
-        out.rows[j] = trace_row(config, ax, ay, j, cells, opt);
-      } catch (...) {
-        errors[j] = std::current_exception();
-      }
-      ++done;
-    }
-  };
-  threads = std::max(1, std::min(threads, ay.n));
-  if (progress) {
-    // progress from the calling thread only: rows are polled as they finish
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-    int reported = 0;
-    while (reported < ay.n) {
-      const int d = done.load();
-      if (d > reported) {
-        reported = d;
-        progress(reported, ay.n);
-      } else {
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      }
-    }
-    for (std::thread& th : pool) th.join();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& th : pool) th.join();
-  }
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  // rows in parallel: a row depends only on the config, its y and its cells (see the header)
+  WorkListOptions parallel;
+  parallel.threads = std::max(1, threads);
+  if (progress) parallel.progress = [&](long finished, long rows) { progress(int(finished), int(rows)); };
+  out.rows = parallel_map<BifurcationCurveRow>(
+      ay.n,
+      [&](int) { return [&](long j) { return trace_row(config, ax, ay, int(j), cells, opt); }; },
+      parallel);
   out.curves = link_bifurcation_points(out.rows, opt.link_distance);
   return out;
 }

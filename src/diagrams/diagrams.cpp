@@ -2,14 +2,13 @@
 #include "stridemap/diagrams/diagrams.hpp"
 
 #include <algorithm>
-#include <functional>
-#include <atomic>
 #include <cmath>
+#include <functional>
 #include <sstream>
-#include <thread>
 
 #include "stridemap/fixedpoint/fixed_point.hpp"
 #include "stridemap/floquet/floquet.hpp"
+#include "stridemap/parallel/work_list.hpp"
 #include "stridemap/returnmap/return_map.hpp"
 
 namespace stridemap {
@@ -163,9 +162,9 @@ std::vector<StabilityCell> stability_map(const Config& config, const GridAxis& a
       Config probe = config;
       probe.set_value(a->key, v);  // bounds checked before any work
     }
-  threads = std::max(1, threads);
-  std::vector<std::unique_ptr<ReturnMap>> maps;
-  for (int t = 0; t < threads; ++t) maps.push_back(make_return_map(config));
+  const int workers = work_list_threads(ax.n, std::max(1, threads));
+  std::vector<std::unique_ptr<ReturnMap>> maps;  // one per worker
+  for (int t = 0; t < workers; ++t) maps.push_back(make_return_map(config));
   std::vector<StabilityCell> cells(size_t(ax.n) * ay.n);
   auto at = [&](int i, int j) -> StabilityCell& { return cells[size_t(j) * ax.n + i]; };
   int finished = 0, first_row = 0;
@@ -190,18 +189,17 @@ std::vector<StabilityCell> stability_map(const Config& config, const GridAxis& a
   }
   // later rows: each cell from the cell below it, the cells of a row in parallel
   for (int j = first_row; j < ay.n; ++j) {
-    std::atomic<int> next{0};
-    auto work = [&](int t) {
-      for (int i = next++; i < ax.n; i = next++) {
-        const StabilityCell& below = at(i, j - 1);
-        const Eigen::VectorXd g = below.fixed_point.size() ? below.fixed_point : maps[t]->initial_state();
-        at(i, j) = solve_cell(*maps[t], ax, ay, i, j, g);
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (std::thread& th : pool) th.join();
+    run_work_list(
+        ax.n,
+        [&](int worker) -> WorkItem {
+          ReturnMap& map = *maps[worker];
+          return [&, j](long i) {
+            const StabilityCell& below = at(int(i), j - 1);
+            const Eigen::VectorXd g = below.fixed_point.size() ? below.fixed_point : map.initial_state();
+            at(int(i), j) = solve_cell(map, ax, ay, int(i), j, g);
+          };
+        },
+        {workers, {}});
     finished += ax.n;
     if (on_row) on_row(j, row_cells(j));
     if (progress) progress(finished, ax.n * ay.n);

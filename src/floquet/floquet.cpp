@@ -3,8 +3,9 @@
 
 #include <algorithm>
 #include <memory>
-#include <thread>
 #include <vector>
+
+#include "stridemap/parallel/work_list.hpp"
 
 namespace stridemap {
 
@@ -46,25 +47,24 @@ Eigen::MatrixXd finite_difference_jacobian(ReturnMap& map, const Eigen::VectorXd
   const int tasks = 4 * n;
   std::vector<Eigen::VectorXd> images(tasks);
   std::vector<char> good(tasks, 0);
-  auto run = [&](ReturnMap& m, int first, int stride) {
-    for (int e = first; e < tasks; e += stride) {
-      const int j = e / 4, s = (e / 2) % 2;
-      const double hj = h * std::max(1.0, std::abs(x[j])) / (1 + s);
-      Eigen::VectorXd xe = x;
-      xe[j] += (e % 2 == 0) ? hj : -hj;
-      const MapEvaluation ev = m.evaluate(xe, false);
-      good[e] = ev.ok;
-      if (ev.ok) images[e] = ev.x_next;
-    }
-  };
-  int T = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  T = std::min(T, tasks);
-  std::vector<std::unique_ptr<ReturnMap>> copies;
-  for (int t = 1; t < T; ++t) copies.push_back(map.clone());
-  std::vector<std::thread> pool;
-  for (int t = 1; t < T; ++t) pool.emplace_back(run, std::ref(*copies[t - 1]), t, T);
-  run(map, 0, T);
-  for (std::thread& th : pool) th.join();
+  const int workers = work_list_threads(tasks, threads);
+  std::vector<std::unique_ptr<ReturnMap>> copies;  // worker 0 evaluates on `map` itself
+  for (int t = 1; t < workers; ++t) copies.push_back(map.clone());
+  run_work_list(
+      tasks,
+      [&](int worker) -> WorkItem {
+        ReturnMap& m = worker == 0 ? map : *copies[worker - 1];
+        return [&](long e) {
+          const int j = static_cast<int>(e / 4), s = static_cast<int>((e / 2) % 2);
+          const double hj = h * std::max(1.0, std::abs(x[j])) / (1 + s);
+          Eigen::VectorXd xe = x;
+          xe[j] += (e % 2 == 0) ? hj : -hj;
+          const MapEvaluation ev = m.evaluate(xe, false);
+          good[e] = ev.ok;
+          if (ev.ok) images[e] = ev.x_next;
+        };
+      },
+      {workers, {}});
 
   Eigen::MatrixXd J(n, n);
   if (ok) *ok = true;
