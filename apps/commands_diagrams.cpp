@@ -3,8 +3,9 @@
 
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <cstdlib>
+#include <functional>
+#include <memory>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -13,6 +14,7 @@
 #include "stridemap/continuation/parametric_map.hpp"
 #include "stridemap/diagrams/bifurcation_curves.hpp"
 #include "stridemap/diagrams/diagrams.hpp"
+#include "stridemap/parallel/journal.hpp"
 
 namespace stridemap::cli {
 
@@ -27,72 +29,85 @@ Progress terminal_progress(const char* what) {
 
 void plot(const std::string& script, const std::string& dir) { plot_with_script(script, dir); }
 
-// Resumable long runs: finished columns/rows are appended (flushed and fsynced, one JSON line each) to
-// DIR/.journal-NAME.jsonl as they are computed; the first line is the run's fingerprint. A run started
-// again with the same command reads them back and goes on; a torn last line (killed mid-write) is
-// ignored. The final outputs are written atomically at the end and the journal removed.
-class Journal {
+// Resumable long runs: finished columns/rows go to the journal DIR/.journal-NAME.jsonl
+// (parallel/journal.hpp: index, checksum and JSON per line, in order) as they are computed; a run
+// started again with the same command reads the valid leading ones back and goes on. The journal is
+// opened when there is one to read back, else with the first record, so a run refused by its checks
+// writes nothing. The final outputs are written atomically at the end and the journal removed.
+class RunJournal {
  public:
-  Journal(const std::string& dir, const std::string& name, const std::string& fingerprint)
-      : dir_(dir), path_(dir.empty() ? "" : dir + "/.journal-" + name + ".jsonl"), fingerprint_(fingerprint) {}
-  std::vector<json> read() const {
-    std::vector<json> entries;
-    if (path_.empty()) return entries;
-    std::ifstream in(path_);
-    if (!in) return entries;
-    std::string line;
-    if (!std::getline(in, line)) return entries;
-    json head = json::parse(line, nullptr, false);
-    if (head.is_discarded() || head.value("fingerprint", "") != fingerprint_)
-      throw ConfigError("--out: '" + dir_ + "' holds an unfinished run of a different command; remove " + path_ +
-                        " or choose another directory");
-    while (std::getline(in, line)) {
-      json e = json::parse(line, nullptr, false);
-      if (e.is_discarded()) break;  // torn last line
-      entries.push_back(std::move(e));
-    }
-    return entries;
+  // decode(index, record) turns a record read back into the caller's form (throws or false: computed again)
+  RunJournal(const std::string& dir, const std::string& name, const std::string& fingerprint, long items,
+             const std::function<bool(long, const json&)>& decode)
+      : path_(dir.empty() ? "" : dir + "/.journal-" + name + ".jsonl"), fingerprint_(fingerprint), items_(items) {
+    options_.in_order = true;  // a row (column) is warm-started from the one before it
+    options_.accept = decode;
+    if (!path_.empty() && std::ifstream(path_).good()) open();
   }
-  void append(const json& e) {
+  void append(long index, const json& record) {
     if (path_.empty()) return;
-    if (!f_) {
-      ensure_directory(dir_);
-      const bool fresh = !std::ifstream(path_).good();
-      f_ = std::fopen(path_.c_str(), "a");
-      if (!f_) throw std::runtime_error("cannot write " + path_);
-      if (fresh) write_line(json{{"fingerprint", fingerprint_}});
+    if (!journal_) {
+      options_.accept = {};
+      open();
     }
-    write_line(e);
+    journal_->append(index, record.dump());
   }
   void finish() {
-    if (f_) std::fclose(f_);
-    f_ = nullptr;
-    if (!path_.empty()) std::remove(path_.c_str());
-  }
-  ~Journal() {
-    if (f_) std::fclose(f_);
+    if (journal_) journal_->remove();
   }
 
  private:
-  void write_line(const json& e) {
-    const std::string s = e.dump() + "\n";
-    std::fwrite(s.data(), 1, s.size(), f_);
-    std::fflush(f_);
-    fsync(fileno(f_));
-  }
-  std::string dir_, path_, fingerprint_;
-  FILE* f_ = nullptr;
+  void open() { journal_ = std::make_unique<Journal>(path_, fingerprint_, items_, options_); }
+  std::string path_, fingerprint_;
+  long items_;
+  JournalOptions options_;
+  std::unique_ptr<Journal> journal_;
 };
 
+// What a run computes (the journal keeps its stable hash): the command, its options, the effective config.
 std::string fingerprint(const std::string& command, const Config& c, const std::string& args) {
-  json j = c.effective_values();
-  return std::to_string(std::hash<std::string>{}(command + "|" + args + "|" + j.dump()));
+  return command + "|" + args + "|" + json(c.effective_values()).dump();
 }
 
 json vec_of(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 Eigen::VectorXd vec_from(const json& j) {
   const std::vector<double> v = j.get<std::vector<double>>();
   return Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size()));
+}
+
+// The journal records of a column and a cell; reading back uses at(): a record lacking a key throws
+// (and is computed again) instead of reading past the end.
+json column_to_json(const OrbitDiagramColumn& col) {
+  json st = json::array();
+  for (const auto& x : col.state) st.push_back(vec_of(x));
+  return {{"parameter", col.parameter}, {"fell", col.fell}, {"outcome", col.outcome}, {"period", col.period},
+          {"step_time", col.step_time}, {"step_length", col.step_length}, {"state", st}};
+}
+OrbitDiagramColumn column_from_json(const json& e) {
+  OrbitDiagramColumn col;
+  col.parameter = e.at("parameter").get<double>();
+  col.fell = e.at("fell").get<bool>();
+  col.outcome = e.at("outcome").get<std::string>();
+  col.period = e.at("period").get<int>();
+  col.step_time = e.at("step_time").get<std::vector<double>>();
+  col.step_length = e.at("step_length").get<std::vector<double>>();
+  for (const json& x : e.at("state")) col.state.push_back(vec_from(x));
+  return col;
+}
+json cell_to_json(const StabilityCell& cell) {
+  return {{"x", cell.x}, {"y", cell.y}, {"outcome", cell.outcome}, {"detail", cell.detail},
+          {"spectral_radius", cell.spectral_radius}, {"period", cell.period}, {"fixed_point", vec_of(cell.fixed_point)}};
+}
+StabilityCell cell_from_json(const json& cj) {
+  StabilityCell cell;
+  cell.x = cj.at("x").get<double>();
+  cell.y = cj.at("y").get<double>();
+  cell.outcome = cj.at("outcome").get<std::string>();
+  cell.detail = cj.at("detail").get<std::string>();
+  cell.spectral_radius = cj.at("spectral_radius").get<double>();
+  cell.period = cj.at("period").get<double>();
+  cell.fixed_point = vec_from(cj.at("fixed_point"));
+  return cell;
 }
 }  // namespace
 
@@ -109,24 +124,15 @@ int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, co
   args.precision(17);
   args << opt.key << " " << opt.from << " " << opt.to << " " << opt.n << " " << opt.transient << " " << opt.record
        << " " << opt.distinct_tolerance;
-  Journal journal(out_dir, "orbit", fingerprint("orbit-diagram", c, args.str()));
   std::vector<OrbitDiagramColumn> done;
-  for (const json& e : journal.read()) {
-    OrbitDiagramColumn col;
-    col.parameter = e["parameter"];
-    col.fell = e["fell"];
-    col.outcome = e["outcome"];
-    col.period = e["period"];
-    col.step_time = e["step_time"].get<std::vector<double>>();
-    col.step_length = e["step_length"].get<std::vector<double>>();
-    for (const json& x : e["state"]) col.state.push_back(vec_from(x));
-    done.push_back(std::move(col));
-  }
+  RunJournal journal(out_dir, "orbit", fingerprint("orbit-diagram", c, args.str()), opt.n,
+                     [&](long, const json& e) {
+                       done.push_back(column_from_json(e));
+                       return true;
+                     });
+  long next_column = static_cast<long>(done.size());
   const auto cols = orbit_diagram(c, opt, terminal_progress("orbit diagram"), &done, [&](const OrbitDiagramColumn& col) {
-    json st = json::array();
-    for (const auto& x : col.state) st.push_back(vec_of(x));
-    journal.append({{"parameter", col.parameter}, {"fell", col.fell}, {"outcome", col.outcome}, {"period", col.period},
-                    {"step_time", col.step_time}, {"step_length", col.step_length}, {"state", st}});
+    journal.append(next_column++, column_to_json(col));
   });
   std::ostringstream csv;
   csv.precision(12);
@@ -179,28 +185,20 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
   std::ostringstream args;
   args.precision(17);
   for (const GridAxis* a : {&ax, &ay}) args << a->key << " " << a->from << " " << a->to << " " << a->n << " ";
-  Journal journal(out_dir, "stability-map", fingerprint("stability-map", c, args.str()));
   std::vector<StabilityCell> done;
-  for (const json& e : journal.read())
-    for (const json& cj : e["cells"]) {
-      StabilityCell cell;
-      cell.x = cj["x"];
-      cell.y = cj["y"];
-      cell.outcome = cj["outcome"];
-      cell.detail = cj["detail"];
-      cell.spectral_radius = cj["spectral_radius"];
-      cell.period = cj["period"];
-      cell.fixed_point = vec_from(cj["fixed_point"]);
-      done.push_back(std::move(cell));
-    }
+  RunJournal journal(out_dir, "stability-map", fingerprint("stability-map", c, args.str()), ay.n,
+                     [&](long, const json& row) {
+                       std::vector<StabilityCell> cells;
+                       for (const json& cj : row) cells.push_back(cell_from_json(cj));
+                       if (cells.size() != size_t(ax.n)) return false;
+                       done.insert(done.end(), cells.begin(), cells.end());
+                       return true;
+                     });
   const auto cells = stability_map(c, ax, ay, threads, terminal_progress("stability map"), &done,
                                    [&](int row, const std::vector<StabilityCell>& rc) {
                                      json arr = json::array();
-                                     for (const StabilityCell& cell : rc)
-                                       arr.push_back({{"x", cell.x}, {"y", cell.y}, {"outcome", cell.outcome},
-                                                      {"detail", cell.detail}, {"spectral_radius", cell.spectral_radius},
-                                                      {"period", cell.period}, {"fixed_point", vec_of(cell.fixed_point)}});
-                                     journal.append({{"row", row}, {"cells", arr}});
+                                     for (const StabilityCell& cell : rc) arr.push_back(cell_to_json(cell));
+                                     journal.append(row, arr);
                                    });
   BifurcationCurves curves;
   if (boundaries) curves = bifurcation_curves(c, ax, ay, cells, threads, {}, terminal_progress("boundaries (rows)"));
