@@ -13,7 +13,6 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -23,6 +22,7 @@
 #include "stridemap/continuation/branch_switching.hpp"
 #include "stridemap/continuation/continuation.hpp"
 #include "stridemap/fixedpoint/fixed_point.hpp"
+#include "stridemap/parallel/hash.hpp"
 
 namespace stridemap::cli {
 
@@ -39,18 +39,6 @@ std::string read_text(const std::string& path) {
 }
 
 bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
-
-// FNV-1a, 64 bit: identifies the config text (file and --set overrides) in the resume fingerprint.
-std::string fnv1a_hex(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 std::string g12(double v) {
   char buf[40];
@@ -217,7 +205,7 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
   for (const std::string& s : o.sets) text += "\n--set " + s;
   out.fingerprint = {{"command", "continue"}, {"param", key},          {"from", p0},
                      {"to", to},              {"step", step},          {"switch_pd", switch_pd},
-                     {"config_hash", fnv1a_hex(text)}};
+                     {"config_hash", fnv1a64_hex(text)}};
   Branch stored1, stored2;
   const bool have1 = load_stored(out, "branch", stored1);
   const bool have2 = have1 && switch_pd && load_stored(out, "branch_period2", stored2);
