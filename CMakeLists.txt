@@ -48,8 +48,13 @@ add_library(stridemap
   src/robustness/sweep.cpp
   src/robustness/measures.cpp
   src/robustness/gsn.cpp
-  src/robustness/mfpt.cpp
-  src/robustness/mfpt_sampled.cpp
+  src/robustness/mfpt/mfpt.cpp
+  src/robustness/mfpt/mfpt_options.cpp
+  src/robustness/mfpt/mfpt_result.cpp
+  src/robustness/mfpt/terrain_bins.cpp
+  src/robustness/mfpt/monte_carlo.cpp
+  src/robustness/mfpt/sampled_chain.cpp
+  src/robustness/mfpt/chain_solve.cpp
   src/robustness/along.cpp
   src/diagrams/diagrams.cpp
   src/diagrams/bifurcation_curves.cpp

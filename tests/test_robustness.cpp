@@ -451,13 +451,11 @@ TEST(Measures, BasinSliceContainsTheCycleAndLosesFarCorners) {
   EXPECT_GT(fell, 0);
 }
 
-// A config for the first-passage time on random ground of height sd, with a small mesh chain (mesh
-// nodes per axis, terrain nodes) and that many Monte Carlo walks.
-Config mfpt_config(const std::string& file, double sd, double mesh, double nodes, double samples) {
+// A config for the first-passage time on random ground of height sd, with that many terrain nodes
+// and Monte Carlo walks.
+Config mfpt_config(const std::string& file, double sd, double nodes, double samples) {
   Config c = data(file);
   c.set_value("disturbance.terrain.height_sd", sd);
-  c.set_value("robustness.mfpt.chain", std::string("mesh"));
-  c.set_value("robustness.mfpt.mesh", mesh);
   c.set_value("robustness.mfpt.terrain_nodes", nodes);
   c.set_value("robustness.mfpt.samples", samples);
   return c;
@@ -471,45 +469,6 @@ void expect_mfpt_error_naming(const Config& c, const std::string& key) {
   } catch (const ConfigError& err) {
     EXPECT_NE(std::string(err.what()).find(key), std::string::npos) << err.what();
   }
-}
-
-// Byl & Tedrake's metastability, two ways, at the mesh chain's defaults (image reduction, cubic weights,
-// 51 mesh nodes per axis; 21 terrain nodes): on the simplest walker the chain (27.45 steps) is inside
-// the interval of 4000 walks (26.93 [26.25, 27.61]); src/robustness/mfpt.cpp lists its convergence
-// (mesh-converged at 31 nodes; the terrain nodes' error falls as 1/Q) and the compass gait's figures.
-TEST(Measures, MeanFirstPassageTimeMarkovChainAgreesWithMonteCarlo) {
-  Config c = data("simplest_walker.yaml");
-  c.set_value("disturbance.terrain.height_sd", 3e-4);
-  c.set_value("robustness.mfpt.samples", 4000.0);
-  c.set_value("robustness.mfpt.max_steps", 5000.0);
-  c.set_value("robustness.mfpt.mesh_dims", 2.0);
-  c.set_value("robustness.mfpt.chain", std::string("mesh"));
-  c.set_value("robustness.mfpt.terrain_nodes", 21.0);
-  const MeasureResult r = run_measure("mfpt", c, threads(2));
-  const json& e = r.summary["results"][0];
-  const double mc = e["monte_carlo"].get<double>(), markov = e["markov"].get<double>();
-  EXPECT_GT(mc, 10.0);
-  EXPECT_LT(mc, 200.0);
-  EXPECT_EQ(e["mc_censored"].get<long>(), 0) << e.dump();
-  EXPECT_TRUE(e["markov_within_ci"].get<bool>()) << e.dump();
-  EXPECT_GE(markov, e["ci"][0].get<double>());
-  EXPECT_LE(markov, e["ci"][1].get<double>());
-  // its walks end at the walker's falls, not at its stand-ins' (measured 0.018)
-  EXPECT_LT(e["markov_stand_in_end_probability"].get<double>(), 0.1) << e.dump();
-}
-
-// Where the chain cannot represent a gait it says so: on the paper's controlled 3D gait at 1 cm
-// roughness the stand-ins on the mesh plane fall 2-4 standard deviations out where the true states
-// walk on, and most of the chain's walks end there (0.74 at the mesh chain's defaults: 11.5 steps against
-// the Monte Carlo's 586), which the summary reports (and the command prints as a warning).
-TEST(Measures, MfptChainReportsWhereItsStandInsFall) {
-  Config c = mfpt_config("controlled_spline.yaml", 0.01, 15.0, 5.0, 20.0);
-  c.set_value("robustness.mfpt.max_steps", 200.0);
-  const json e = run_measure("mfpt", c, threads(2)).summary["results"][0];
-  const double p = e["markov_stand_in_end_probability"].get<double>();
-  EXPECT_GT(p, 0.5) << e.dump();
-  EXPECT_LE(p, 1.0 + 1e-9);
-  EXPECT_LT(e["markov"].get<double>(), e["ci"][0].get<double>()) << e.dump();  // and it is far off
 }
 
 // The chain on sampled true states (robustness.mfpt.chain = sampled, the default) is the chain of a
@@ -553,8 +512,7 @@ TEST(Measures, MfptSampledChainAgreesWithTheMonteCarloOnItsTerrain) {
 // Too few nodes at the spacing asked for (robustness.mfpt.min_nodes): the spacing shrinks until
 // there are enough, and the summary says to what.
 TEST(Measures, MfptSampledChainShrinksItsSpacingToItsMinimumNodes) {
-  Config c = mfpt_config("compass_gait.yaml", 0.004, 7.0, 7.0, 10.0);
-  c.set_value("robustness.mfpt.chain", std::string("sampled"));
+  Config c = mfpt_config("compass_gait.yaml", 0.004, 7.0, 10.0);
   c.set_value("robustness.mfpt.spacing", 1.0);
   c.set_value("robustness.mfpt.max_steps", 100.0);
   c.set_value("robustness.mfpt.refine_rounds", 0.0);
@@ -571,12 +529,11 @@ TEST(Measures, MfptSampledChainShrinksItsSpacingToItsMinimumNodes) {
 
 // Split tails (terrain_bins = split_tails): each outer equal-probability bin of 21 cut into 4, out to
 // 4 sd and beyond: 27 nodes whose probabilities add up to 1 and whose variance is the terrain's, the
-// outermost beyond 4 sd (the equal-probability outer node lies at about 2.1 sd). The mesh chain, whose
-// states index 21 nodes, refuses them, naming the key.
+// outermost beyond 4 sd (the equal-probability outer node lies at about 2.1 sd); equal_probability
+// keeps the 21.
 TEST(Measures, MfptSplitTailsReachTheTails) {
   const double sd = 0.004;
-  Config c = mfpt_config("compass_gait.yaml", sd, 7.0, 21.0, 10.0);
-  c.set_value("robustness.mfpt.chain", std::string("sampled"));
+  Config c = mfpt_config("compass_gait.yaml", sd, 21.0, 10.0);
   c.set_value("robustness.mfpt.spacing", 1.0);
   c.set_value("robustness.mfpt.min_nodes", 0.0);
   c.set_value("robustness.mfpt.refine_rounds", 0.0);
@@ -599,21 +556,38 @@ TEST(Measures, MfptSplitTailsReachTheTails) {
   EXPECT_NEAR(std::sqrt(second), sd, 1e-12 * sd);
   EXPECT_GT(h.back(), 4.0 * sd);
   EXPECT_LT(h.front(), -4.0 * sd);
-  c.set_value("robustness.mfpt.chain", std::string("mesh"));
-  expect_mfpt_error_naming(c, "robustness.mfpt.terrain_bins");
-  // auto: split with the sampled chain (above: 27 heights), equal probability with the mesh chain
-  c.set_value("robustness.mfpt.terrain_bins", std::string("auto"));
-  const json mesh = run_measure("mfpt", c, threads(2)).summary;
-  EXPECT_EQ(mesh["terrain_bins"].get<std::string>(), "equal_probability");
-  EXPECT_EQ(mesh["results"][0]["terrain_heights"].size(), 21u);
+  c.set_value("robustness.mfpt.terrain_bins", std::string("equal_probability"));
+  const json equal = run_measure("mfpt", c, threads(2)).summary;
+  EXPECT_EQ(equal["terrain_bins"].get<std::string>(), "equal_probability");
+  EXPECT_EQ(equal["results"][0]["terrain_heights"].size(), 21u);
+}
+
+// The mesh chain is retired (docs/mfpt.md; git tag mfpt-mesh-chain): a config naming one of its keys
+// is refused with an error that names the key. A disturbance the chain cannot represent (terrain
+// slopes: a step's slope offset depends on the previous one's) is refused before anything is walked.
+TEST(Measures, MfptRefusesRetiredKeysAndSlopedTerrain) {
+  Config c = mfpt_config("compass_gait.yaml", 0.004, 7.0, 10.0);
+  for (const char* key :
+       {"robustness.mfpt.chain", "robustness.mfpt.mesh_dims", "robustness.mfpt.mesh", "robustness.mfpt.mesh_minor",
+        "robustness.mfpt.mesh_sigmas", "robustness.mfpt.mesh_sigmas_minor", "robustness.mfpt.interpolation",
+        "robustness.mfpt.projected_samples", "robustness.mfpt.reduction", "robustness.mfpt.fall_probability"}) {
+    try {
+      Config retired = c;
+      retired.set_value(key, 1.0);
+      ADD_FAILURE() << "accepted " << key;
+    } catch (const ConfigError& err) {
+      EXPECT_NE(std::string(err.what()).find(key), std::string::npos) << err.what();
+    }
+  }
+  c.set_value("disturbance.terrain.slope_sd", 0.001);
+  expect_mfpt_error_naming(c, "disturbance.terrain.slope_sd");
 }
 
 // The sampled chain's nodes come from a breadth-first exploration and refinement rounds, one sweep
 // per generation: the same figure for any thread count, and a run stopped anywhere (as a kill would)
 // and started again ends with the uninterrupted run's output.
 TEST(Measures, MfptSampledChainIsDeterministicAndResumes) {
-  Config c = mfpt_config("compass_gait.yaml", 0.004, 7.0, 7.0, 20.0);
-  c.set_value("robustness.mfpt.chain", std::string("sampled"));
+  Config c = mfpt_config("compass_gait.yaml", 0.004, 7.0, 20.0);
   c.set_value("robustness.mfpt.spacing", 0.5);
   c.set_value("robustness.mfpt.min_nodes", 0.0);
   c.set_value("robustness.mfpt.refine_rounds", 2.0);
@@ -635,144 +609,6 @@ TEST(Measures, MfptSampledChainIsDeterministicAndResumes) {
   ASSERT_TRUE(part.complete);
   EXPECT_EQ(part.summary["results"].dump(), two.summary["results"].dump());
   EXPECT_EQ(dump_records(part), dump_records(two));
-}
-
-// The chain's mesh spans the modes robustness.mfpt.mesh_dims asks for, by modulus, and reports the
-// largest multiplier it leaves out: the compass gait's complex pair leaves its 0.13 (a step remembers
-// it: the 2-D reduction is 3.3% high, measured in src/robustness/mfpt.cpp), the 3-D mesh leaves only
-// the structural zero. A dimension the modes cannot fill (one coordinate of a complex pair) is an
-// error that names the key.
-TEST(Measures, MfptMeshSpansTheModesAStepRemembers) {
-  Config c = mfpt_config("compass_gait.yaml", 0.004, 7.0, 3.0, 10.0);
-  c.set_value("robustness.mfpt.max_steps", 50.0);
-  const json two = run_measure("mfpt", c, threads(2)).summary;
-  const std::vector<double> moduli = two["eigen_moduli"].get<std::vector<double>>();
-  ASSERT_EQ(moduli.size(), 4u);
-  EXPECT_EQ(two["mesh_dims"].get<int>(), 2);
-  EXPECT_NEAR(two["dropped_multiplier"].get<double>(), moduli[2], 1e-12);
-  EXPECT_GT(moduli[2], 0.1);
-  EXPECT_TRUE(two["dropped_multiplier_significant"].get<bool>());
-  c.set_value("robustness.mfpt.mesh_dims", 3.0);
-  c.set_value("robustness.mfpt.mesh_minor", 3.0);
-  const json three = run_measure("mfpt", c, threads(2)).summary;
-  EXPECT_EQ(three["mesh_dims"].get<int>(), 3);
-  EXPECT_EQ(three["mesh_minor"].get<int>(), 3);
-  EXPECT_LT(three["dropped_multiplier"].get<double>(), 1e-10);
-  EXPECT_FALSE(three["dropped_multiplier_significant"].get<bool>());
-  const json& e = three["results"][0];
-  EXPECT_EQ(e["mesh_half_widths"].size(), 3u);
-  EXPECT_EQ(e["markov_states"].get<long>(), 7 * 7 * 3 * 3);
-  // the third axis' half-width in its own standard deviations: 8 by default, 4 asked
-  c.set_value("robustness.mfpt.mesh_sigmas_minor", 4.0);
-  const json narrow = run_measure("mfpt", c, threads(2)).summary["results"][0];
-  EXPECT_NEAR(narrow["mesh_half_widths"][2].get<double>(), 0.5 * e["mesh_half_widths"][2].get<double>(), 1e-12);
-  EXPECT_EQ(narrow["mesh_half_widths"][0].get<double>(), e["mesh_half_widths"][0].get<double>());
-  c.set_value("robustness.mfpt.mesh_dims", 1.0);  // one coordinate of a complex pair
-  expect_mfpt_error_naming(c, "robustness.mfpt.mesh_dims");
-}
-
-// The threshold stage brackets the fall: from the cycle, a step landing just inside the survived
-// heights walks, one just outside falls (the bisection's resolution is 1e-3 sd). Rough enough
-// ground that the cycle's own step falls within the search (8 sd): about -0.30 m and +0.08 m.
-TEST(Measures, MfptFallThresholdsBracketTheFall) {
-  const double sd = 0.05;
-  Config c = mfpt_config("compass_gait.yaml", sd, 7.0, 5.0, 10.0);
-  c.set_value("robustness.mfpt.max_steps", 100.0);
-  c.set_value("robustness.mfpt.fall_probability", std::string("thresholds"));
-  const MeasureResult r = run_measure("mfpt", c, threads(2));
-  const json& e = r.summary["results"][0];
-  const std::vector<double> iv = e["start_survived_heights"].get<std::vector<double>>();
-  ASSERT_EQ(iv.size(), 2u) << e.dump();
-  const GaitReference ref = find_gait_reference(c, true);
-  auto walker = make_walker(c);
-  auto walks = [&](double h) {
-    StepDisturbance d;
-    d.ground_height = h;
-    return walker->step(ref.x, ref.side, &d).outcome == Outcome::kWalking;
-  };
-  const double eps = 1e-3 * sd;  // the thresholds are midpoints of brackets 1e-3 sd wide
-  EXPECT_TRUE(walks(0.0));
-  for (double h : iv) EXPECT_LT(std::abs(h), 8.0 * sd);  // both thresholds found inside the search
-  EXPECT_TRUE(walks(iv[0] + eps));
-  EXPECT_FALSE(walks(iv[0] - eps));
-  EXPECT_TRUE(walks(iv[1] - eps));
-  EXPECT_FALSE(walks(iv[1] + eps));
-  EXPECT_LT(e["start_walk_probability"].get<double>(), 1.0);
-}
-
-// The chance that the chain's walk ends at the mesh's edge: a probability (linear weights keep the
-// chain stochastic), nearly 1 for a mesh half a standard deviation wide, and smaller for a wide one.
-TEST(Measures, MfptMeshExitProbability) {
-  Config c = mfpt_config("compass_gait.yaml", 0.004, 15.0, 5.0, 10.0);
-  auto exit_probability = [&](double sigmas) {
-    c.set_value("robustness.mfpt.mesh_sigmas", sigmas);
-    return run_measure("mfpt", c, threads(2)).summary["results"][0]["markov_exit_probability"].get<double>();
-  };
-  const double narrow = exit_probability(0.5), wide = exit_probability(8.0);
-  EXPECT_GT(narrow, 0.9);
-  EXPECT_LE(narrow, 1.0 + 1e-12);
-  EXPECT_GE(wide, -1e-12);
-  EXPECT_LT(wide, narrow);
-}
-
-// The projected Monte Carlo walks the chain's reduction with the exact map: a walk of one step
-// applies no projection, so it is the Monte Carlo itself; every walk ends with a labelled outcome
-// (stand_in_*: the chain's stand-in state fell where the true state walked). On the simplest
-// walker the projected walks agree with the Monte Carlo (the image reduction, measured with 4000
-// walks: 26.77 against 26.93 [26.25, 27.61]; see src/robustness/mfpt.cpp).
-TEST(Measures, MfptProjectedMonteCarlo) {
-  Config c = mfpt_config("compass_gait.yaml", 0.004, 15.0, 5.0, 100.0);
-  c.set_value("robustness.mfpt.projected_samples", 100.0);
-  c.set_value("robustness.mfpt.max_steps", 1.0);
-  {
-    const json e = run_measure("mfpt", c, threads(2)).summary["results"][0];
-    // one step each: censored walks, no fall (the cycle's step survives 4 mm), the same steps walked
-    const json only_walking = {{"walking", 100}};
-    EXPECT_EQ(e["projected_mc_outcomes"], only_walking) << e.dump();
-    EXPECT_EQ(e["ci"][0], 100.0) << e.dump();  // the Monte Carlo's lower bound: the same 100 steps
-  }
-  Config w = data("simplest_walker.yaml");
-  w.set_value("disturbance.terrain.height_sd", 3e-4);
-  w.set_value("robustness.mfpt.samples", 400.0);
-  w.set_value("robustness.mfpt.projected_samples", 400.0);
-  w.set_value("robustness.mfpt.max_steps", 5000.0);
-  w.set_value("robustness.mfpt.mesh_dims", 2.0);
-  w.set_value("robustness.mfpt.mesh", 27.0);
-  w.set_value("robustness.mfpt.terrain_nodes", 21.0);
-  w.set_value("robustness.mfpt.chain", std::string("sampled"));
-  expect_mfpt_error_naming(w, "robustness.mfpt.projected_samples");  // it walks the mesh chain's reduction
-  w.set_value("robustness.mfpt.chain", std::string("mesh"));
-  const json e = run_measure("mfpt", w, threads(2)).summary["results"][0];
-  long total = 0, stand_in = 0;
-  for (const auto& [how, n] : e["projected_mc_outcomes"].items()) {
-    total += n.get<long>();
-    if (how.rfind("stand_in_", 0) == 0) stand_in += n.get<long>();
-  }
-  EXPECT_EQ(total, 400);
-  EXPECT_GT(stand_in, 0);  // the stand-ins do fall: a fifth of the walks end so (measured 0.19)
-  const double projected = e["projected_mc"].get<double>();
-  EXPECT_GE(projected, e["ci"][0].get<double>()) << e.dump();
-  EXPECT_LE(projected, e["ci"][1].get<double>()) << e.dump();
-}
-
-// The interpolation only changes the chain built from the sweeps: a cubic run reuses the journaled
-// sweeps of a linear one and changes the chain's figure alone.
-TEST(Measures, MfptInterpolationReusesTheSweeps) {
-  Config c = mfpt_config("compass_gait.yaml", 0.004, 15.0, 5.0, 20.0);
-  const std::string dir = temp_dir("mfpt_interp");
-  SweepOptions o = threads(2);
-  o.journal = dir + "/mfpt";
-  c.set_value("robustness.mfpt.interpolation", std::string("linear"));
-  const MeasureResult linear = run_measure("mfpt", c, o);
-  c.set_value("robustness.mfpt.interpolation", std::string("cubic"));
-  const MeasureResult cubic = run_measure("mfpt", c, o);
-  EXPECT_EQ(cubic.computed, 0);
-  EXPECT_EQ(cubic.resumed, linear.computed);
-  const json &a = linear.summary["results"][0], &b = cubic.summary["results"][0];
-  EXPECT_EQ(a["monte_carlo"], b["monte_carlo"]);
-  EXPECT_EQ(a["markov_fall_transitions"], b["markov_fall_transitions"]);
-  EXPECT_NE(a["markov"], b["markov"]);
-  EXPECT_GT(b["markov"].get<double>(), 1.0);
 }
 
 }  // namespace

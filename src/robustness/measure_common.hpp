@@ -30,6 +30,9 @@ Context make_context(const Config& config, bool need_cycle, const GaitReference*
 // the measure, stage, config and the stage's own description.
 SweepOptions stage_options(const SweepOptions& base, const std::string& measure, const std::string& stage,
                            const Config& config, const json& extra = json());
+// The same with the stage's inputs given as text (effective_text of the key groups it reads).
+SweepOptions stage_options(const SweepOptions& base, const std::string& measure, const std::string& stage,
+                           const std::string& inputs, const json& extra = json());
 
 json reference_json(const Context& c);
 

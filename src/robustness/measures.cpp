@@ -56,18 +56,33 @@ Context make_context(const Config& config, bool need_cycle, const GaitReference*
   return c;
 }
 
-SweepOptions stage_options(const SweepOptions& base, const std::string& measure, const std::string& stage,
-                           const Config& config, const json& extra) {
+namespace {
+
+// `inputs`: what the stage's results depend on, as the fingerprint names it under "config".
+SweepOptions stage_options_for(const SweepOptions& base, const std::string& measure, const std::string& stage,
+                               const json& inputs, const json& extra) {
   SweepOptions o = base;
   if (!base.journal.empty()) o.journal = base.journal + "." + stage + ".journal";
   json f;
   f["measure"] = measure;
   f["stage"] = stage;
-  f["config"] = config.effective_values();
+  f["config"] = inputs;
   f["extra"] = extra;
   o.fingerprint = f.dump();
   o.label = (base.label.empty() ? "" : base.label + ": ") + measure + (stage == measure ? "" : " " + stage);
   return o;
+}
+
+}  // namespace
+
+SweepOptions stage_options(const SweepOptions& base, const std::string& measure, const std::string& stage,
+                           const Config& config, const json& extra) {
+  return stage_options_for(base, measure, stage, json(config.effective_values()), extra);
+}
+
+SweepOptions stage_options(const SweepOptions& base, const std::string& measure, const std::string& stage,
+                           const std::string& inputs, const json& extra) {
+  return stage_options_for(base, measure, stage, json(inputs), extra);
 }
 
 json reference_json(const Context& c) {

@@ -17,10 +17,9 @@
 //   basin       a 2D grid of initial-state perturbations of the cycle's post-impact state along two
 //               coordinates, each walked robustness.steps steps: outcome and steps survived.
 //   mfpt        mean first-passage time (mean steps walked before a fall) on random terrain
-//               (landing heights), by a Markov chain over a mesh of post-impact states along the
-//               dominant eigendirection(s), remembering the last terrain node, and by Monte Carlo with
-//               a confidence interval, for each roughness (src/robustness/mfpt.cpp: the method and
-//               its discretisation errors, measured).
+//               (landing heights), by a Markov chain on sampled true post-impact states and by Monte
+//               Carlo with a confidence interval, for each roughness (src/robustness/mfpt/; docs/mfpt.md:
+//               the method and its discretisation errors, measured).
 // Every sweep runs on all cores, deterministically, resumably (robustness/sweep.hpp).
 #pragma once
 
