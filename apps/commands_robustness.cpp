@@ -64,12 +64,6 @@ void print_text(const MeasureResult& r) {
                 s["axes"][0].get<std::string>().c_str(), s["axes"][1].get<std::string>().c_str(), s["cells"].get<long>(),
                 s["cells"].get<long>(), 100 * s["survived_fraction"].get<double>(), 100 * s["converged_fraction"].get<double>());
   } else if (r.measure == "mfpt") {
-    const bool sampled = s.value("chain", std::string("mesh")) == "sampled";
-    if (!sampled && s.value("dropped_multiplier_significant", false))
-      std::printf("note: the chain's mesh (%d coordinates) leaves out a mode with multiplier %.3g, which a step "
-                  "remembers; its reduction is then not exact (README: the compass gait). Set "
-                  "robustness.mfpt.mesh_dims to span it (3 coordinates at most)\n",
-                  s["mesh_dims"].get<int>(), s["dropped_multiplier"].get<double>());
     for (const json& e : s["results"]) {
       std::printf("roughness %.6g: Markov chain %s, Monte Carlo %s", e["roughness"].get<double>(),
                   e.contains("markov") ? std::to_string(e["markov"].get<double>()).c_str() : "-",
@@ -78,7 +72,7 @@ void print_text(const MeasureResult& r) {
         std::printf(" [%.4g, %.4g]", e["ci"][0].get<double>(), e["ci"][1].get<double>());
       if (e.contains("markov_within_ci")) std::printf(" (%s)", e["markov_within_ci"].get<bool>() ? "agree" : "disagree");
       std::printf(" steps\n");
-      if (sampled && e.contains("markov_states")) {
+      if (e.contains("markov_states")) {
         std::printf("  the chain on %ld sampled states (%ld generations; snaps %.3g on average, %.3g at most, in "
                     "standard deviations of the next state)\n",
                     e["markov_states"].get<long>(), e["sampled_generations"].get<long>(),
@@ -103,24 +97,8 @@ void print_text(const MeasureResult& r) {
                       e["sampled_budget_left_out"].get<long>());
       }
       if (e.contains("markov_exit_probability"))
-        std::printf("  the chain's walks leave its %s (counted as falls) with probability %.3g\n",
-                    sampled ? "sampled states" : "mesh", e["markov_exit_probability"].get<double>());
-      if (e.contains("markov_stand_in_end_probability")) {
-        const double p = e["markov_stand_in_end_probability"].get<double>();
-        std::printf("  the chain's walks end where its stand-in state (on the mesh) falls with probability %.3g\n", p);
-        if (p > 0.5)
-          std::printf("  warning: most of the chain's walks end at its stand-ins' falls, not the walker's: the mesh "
-                      "does not represent this gait's states at this roughness; take the Monte Carlo figure, or the default chain "
-                      "on sampled states (robustness.mfpt.chain=sampled; README: its figures on this gait)\n");
-      }
-      if (e.contains("projected_mc") && !e["projected_mc"].is_null()) {
-        long stand_in = 0;
-        for (const auto& [how, count] : e["projected_mc_outcomes"].items())
-          if (how.rfind("stand_in_", 0) == 0) stand_in += count.get<long>();
-        std::printf("  projected Monte Carlo (the chain's reduction, exact map and terrain): %.6g steps; %.3g of its "
-                    "walks end where the chain's stand-in state falls and the true state walks\n",
-                    e["projected_mc"].get<double>(), double(stand_in) / e["projected_mc_samples"].get<double>());
-      }
+        std::printf("  the chain's walks leave its sampled states (counted as falls) with probability %.3g\n",
+                    e["markov_exit_probability"].get<double>());
     }
   }
   if (!r.complete) std::printf("incomplete: rerun the same command to continue\n");
