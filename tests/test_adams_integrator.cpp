@@ -11,6 +11,7 @@
 
 #include "stridemap/scenario/scenario.hpp"
 #include "stridemap/hybrid/adams_integrator.hpp"
+#include "stridemap/hybrid/cvodes_integrator.hpp"
 #include "stridemap/returnmap/return_map.hpp"
 
 using namespace stridemap;

@@ -30,7 +30,7 @@
 #include <limits>
 #include <string>
 
-#include "stridemap/hybrid/cvodes_integrator.hpp"
+#include "stridemap/hybrid/integrator.hpp"
 
 namespace stridemap {
 

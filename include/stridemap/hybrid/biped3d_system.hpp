@@ -55,23 +55,12 @@ struct Biped3dTorques {
   Eigen::Vector3d total() const { return dcp + g + ef + lock + roll; }
 };
 
-template <int N> struct ImpactOutcome {
-  Eigen::Matrix<double, N, 1> x_plus;
-  Mode mode_plus;
-  bool valid = true;
-  std::string invalid_reason;
-  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();  // ground frame (planar: x, z, 0)
-  double step_length = 0.0;                           // toe position along the walking direction
-  double kinetic_energy_loss = 0.0;
-};
-
-class Biped3dSystem {
+class Biped3dSystem : public EventLayout {
  public:
   static constexpr int N = 6;
   static constexpr int nq = 3;
   using State = Eigen::Matrix<double, N, 1>;
   template <class T> using StateT = Eigen::Matrix<T, N, 1>;
-  enum Root { kHeelStrike = 0, kLegsPass, kHipLock, kHipLow, kRollLimit, kCounter, kRoots };
 
   Biped3dSystem() = default;
   Biped3dSystem(const Biped3d& model, const Biped3dControl& control, const FallLimits& falls)
@@ -194,14 +183,6 @@ class Biped3dSystem {
     g[kHipLow] = C1 * p.l1 * C2 - falls_.min_hip_height;
     g[kRollLimit] = falls_.max_roll * falls_.max_roll - x[0] * x[0];
     g[kCounter] = control_.energy_feedback ? control_.ef.mu * x[4] + x[5] : 1.0;
-  }
-  static void root_directions(int* dir) {
-    dir[kHeelStrike] = -1;
-    dir[kLegsPass] = 1;
-    dir[kHipLock] = 1;
-    dir[kHipLow] = -1;
-    dir[kRollLimit] = -1;
-    dir[kCounter] = 0;
   }
 
   // Heel strike: impact (Eq. 2), relabelling (Eq. 24), side switch (mirror).

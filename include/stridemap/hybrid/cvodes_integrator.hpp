@@ -1,6 +1,6 @@
 // A thin, allocation-free-after-setup wrapper around one CVODES instance: integrate one mode of a
 // hybrid system from (t0, y0) until a root of the event functions or a final time, optionally with
-// forward sensitivities dy/dy0. Every SUNDIALS return code is checked and turned into a status.
+// forward sensitivities dy/dy0; and one around ARKODE's ERKStep, without sensitivities. Every SUNDIALS return code is checked and turned into a status.
 // Created once per simulator and re-initialised at each mode start (CVodeReInit, CVodeSensReInit),
 // so the stride map allocates nothing.
 #pragma once
@@ -14,50 +14,9 @@
 
 #include <string>
 
+#include "stridemap/hybrid/integrator.hpp"
+
 namespace stridemap {
-
-// CVODES Adams (nonstiff, variable order) or BDF (stiff), or ARKODE's explicit Runge-Kutta of order 8
-// (Fehlberg 8(7), 13 stages); sensitivities come from CVODES in every case (ARKODE has no sensitivity module).
-// kAdamsInline: the same Adams method as CVODES's, on fixed-size arrays (hybrid/adams_integrator.hpp).
-enum class IntegratorMethod { kBDF, kAdams, kERK, kAdamsInline };
-
-// The config value of a method (integrator.method).
-inline const char* integrator_method_name(IntegratorMethod m) {
-  return m == IntegratorMethod::kBDF ? "bdf" : m == IntegratorMethod::kERK ? "erk" : m == IntegratorMethod::kAdamsInline ? "adams_inline" : "adams";
-}
-
-struct IntegratorOptions {
-  IntegratorMethod method = IntegratorMethod::kAdamsInline;  // chosen by measurement (bench/bench_stride_map.cpp)
-  double rtol = 1e-10;
-  double atol = 1e-10;
-  long max_steps = 200000;
-  int max_order = 0;  // 0: the method's default (12 Adams, 5 BDF)
-};
-
-struct IntegratorStats {
-  long steps = 0, rhs_evals = 0, sens_rhs_evals = 0, root_evals = 0, jac_evals = 0;
-  void add(const IntegratorStats& o) {
-    steps += o.steps;
-    rhs_evals += o.rhs_evals;
-    sens_rhs_evals += o.sens_rhs_evals;
-    root_evals += o.root_evals;
-    jac_evals += o.jac_evals;
-  }
-};
-
-// What the hybrid simulator needs from an integrator: one mode at a time, roots with directions.
-// Implemented by CvodesIntegrator and ArkodeErkIntegrator; one virtual call per mode, not per RHS.
-class ModeIntegrator {
- public:
-  enum class Status { kReachedTime, kRoot, kError };
-  virtual ~ModeIntegrator() = default;
-  virtual bool reinit(double t0, const double* y0, const double* S0 = nullptr) = 0;
-  virtual Status advance(double tout, double& t, double* y) = 0;
-  virtual const int* roots_found() const = 0;
-  virtual IntegratorStats stats() const = 0;
-  virtual const std::string& last_error() const = 0;
-  virtual bool supports_sensitivities() const { return false; }
-};
 
 class CvodesIntegrator final : public ModeIntegrator {
  public:

@@ -18,6 +18,7 @@
 // starts disarmed anyway.
 #pragma once
 
+#include <Eigen/Dense>
 #include <string>
 
 namespace stridemap {
@@ -56,6 +57,33 @@ inline const char* outcome_name(Outcome o) {
   }
   return "unknown";
 }
+
+// A heel strike of any system: the post-impact state and mode, or why the impact is not physical.
+template <int N> struct ImpactOutcome {
+  Eigen::Matrix<double, N, 1> x_plus;
+  Mode mode_plus;
+  bool valid = true;
+  std::string invalid_reason;
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();  // ground frame (planar: x, z, 0)
+  double step_length = 0.0;                           // toe position along the walking direction
+  double kinetic_energy_loss = 0.0;
+};
+
+// The event functions of every hybrid system, in this order (indices into the root function vector), and
+// the direction in which each one counts: touchdown, the hip falling too low and the roll growing past
+// its limit downward, the legs passing and the hip locking upward, the energy-feedback counter either way.
+// Each system derives from it, so the planar walkers and the 3D biped share one layout.
+struct EventLayout {
+  enum Root { kHeelStrike = 0, kLegsPass, kHipLock, kHipLow, kRollLimit, kCounter, kRoots };
+  static void root_directions(int* dir) {
+    dir[kHeelStrike] = -1;
+    dir[kLegsPass] = 1;
+    dir[kHipLock] = 1;
+    dir[kHipLow] = -1;
+    dir[kRollLimit] = -1;
+    dir[kCounter] = 0;
+  }
+};
 
 inline const char* side_name(int side) { return side > 0 ? "right" : "left"; }
 

@@ -1,5 +1,5 @@
-// The passive planar walkers as hybrid systems, with the same event layout as Biped3dSystem
-// (hybrid/events.hpp). State x = (q, qd) with q as in the model headers.
+// The passive planar walkers as hybrid systems, with the event layout of every system
+// (hybrid/events.hpp: EventLayout). State x = (q, qd) with q as in the model headers.
 #pragma once
 
 #include <Eigen/Dense>
@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "stridemap/hybrid/biped3d_system.hpp"
 #include "stridemap/hybrid/disturbance.hpp"
 #include "stridemap/hybrid/events.hpp"
 #include "stridemap/hybrid/fall_limits.hpp"
@@ -16,17 +15,12 @@
 
 namespace stridemap {
 
-class CompassGaitSystem {
+class CompassGaitSystem : public EventLayout {
  public:
   static constexpr int N = 4;
   static constexpr int nq = 2;
   using State = Eigen::Matrix<double, N, 1>;
   template <class T> using StateT = Eigen::Matrix<T, N, 1>;
-  // same event layout as Biped3dSystem
-  static constexpr int kHeelStrike = Biped3dSystem::kHeelStrike, kLegsPass = Biped3dSystem::kLegsPass,
-                       kHipLock = Biped3dSystem::kHipLock, kHipLow = Biped3dSystem::kHipLow,
-                       kRollLimit = Biped3dSystem::kRollLimit, kCounter = Biped3dSystem::kCounter,
-                       kRoots = Biped3dSystem::kRoots;
 
   CompassGaitSystem() = default;
   CompassGaitSystem(const CompassGait& model, const FallLimits& falls) : model_(model), falls_(falls) {}
@@ -68,14 +62,13 @@ class CompassGaitSystem {
       // toe height l (cos q0 - cos(q0 + q1)), written as a product: the difference of cosines cancels
       // to exactly 0 near q0 = 0, q1 = 0 (legs passing under a vertical stance leg, e.g. after a push),
       // and CVODES stops with "root found at and very near t" on a function that is 0 on an interval.
-      case Biped3dSystem::kHeelStrike:
+      case kHeelStrike:
         return mode.armed ? 2.0 * l * sin(x[0] + 0.5 * x[1]) * sin(0.5 * x[1]) - ground_height_ : T(1.0);
-      case Biped3dSystem::kLegsPass: return mode.armed ? T(1.0) : l * (sin(x[0]) - sin(x[0] + x[1]));
-      case Biped3dSystem::kHipLow: return l * cos(x[0]) - falls_.min_hip_height;
+      case kLegsPass: return mode.armed ? T(1.0) : l * (sin(x[0]) - sin(x[0] + x[1]));
+      case kHipLow: return l * cos(x[0]) - falls_.min_hip_height;
       default: return T(1.0);
     }
   }
-  static void root_directions(int* dir) { Biped3dSystem::root_directions(dir); }  // touchdown: downward
   void guards(const State& x, const Mode& mode, double* g) const {
     for (int i = 0; i < kRoots; ++i) g[i] = guard<double>(i, x, mode);
   }
@@ -97,17 +90,12 @@ class CompassGaitSystem {
   double ground_height_ = 0.0;  // landing height of this step's heel strike [m]
 };
 
-class SimplestWalkerSystem {
+class SimplestWalkerSystem : public EventLayout {
  public:
   static constexpr int N = 4;
   static constexpr int nq = 2;
   using State = Eigen::Matrix<double, N, 1>;
   template <class T> using StateT = Eigen::Matrix<T, N, 1>;
-  // same event layout as Biped3dSystem
-  static constexpr int kHeelStrike = Biped3dSystem::kHeelStrike, kLegsPass = Biped3dSystem::kLegsPass,
-                       kHipLock = Biped3dSystem::kHipLock, kHipLow = Biped3dSystem::kHipLow,
-                       kRollLimit = Biped3dSystem::kRollLimit, kCounter = Biped3dSystem::kCounter,
-                       kRoots = Biped3dSystem::kRoots;
 
   SimplestWalkerSystem() = default;
   SimplestWalkerSystem(const SimplestWalker& model, const FallLimits& falls) : model_(model), falls_(falls) {}
@@ -143,17 +131,16 @@ class SimplestWalkerSystem {
       // 2 theta - phi has the sign of the toe height once the legs have passed (phi < 0):
       // h = 2 sin((2 theta - phi) / 2) |sin(phi / 2)|; touchdown is its downward zero. On uneven
       // ground the toe height itself, cos(theta) - cos(theta - phi), minus the landing height.
-      case Biped3dSystem::kHeelStrike:
+      case kHeelStrike:
         if (!mode.armed) return T(1.0);
         if (ground_height_ == 0.0) return 2.0 * x[0] - x[1];
         return cos(x[0]) - cos(x[0] - x[1]) - ground_height_;
       // legs pass when the swing toe moves ahead: phi crosses zero downward
-      case Biped3dSystem::kLegsPass: return mode.armed ? T(1.0) : -x[1];
-      case Biped3dSystem::kHipLow: return cos(x[0]) - falls_.min_hip_height;
+      case kLegsPass: return mode.armed ? T(1.0) : -x[1];
+      case kHipLow: return cos(x[0]) - falls_.min_hip_height;
       default: return T(1.0);
     }
   }
-  static void root_directions(int* dir) { Biped3dSystem::root_directions(dir); }  // touchdown: downward
   void guards(const State& x, const Mode& mode, double* g) const {
     for (int i = 0; i < kRoots; ++i) g[i] = guard<double>(i, x, mode);
   }

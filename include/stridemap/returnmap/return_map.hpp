@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "stridemap/config/config.hpp"
-#include "stridemap/hybrid/cvodes_integrator.hpp"
+#include "stridemap/hybrid/integrator.hpp"
 #include "stridemap/hybrid/events.hpp"
 
 namespace stridemap {

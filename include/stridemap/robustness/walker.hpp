@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "stridemap/config/config.hpp"
-#include "stridemap/hybrid/cvodes_integrator.hpp"
+#include "stridemap/hybrid/integrator.hpp"
 #include "stridemap/hybrid/disturbance.hpp"
 #include "stridemap/hybrid/events.hpp"
 #include "stridemap/returnmap/return_map.hpp"

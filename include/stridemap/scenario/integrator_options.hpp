@@ -3,7 +3,7 @@
 #pragma once
 
 #include "stridemap/config/keys.hpp"
-#include "stridemap/hybrid/cvodes_integrator.hpp"
+#include "stridemap/hybrid/integrator.hpp"
 
 namespace stridemap {
 

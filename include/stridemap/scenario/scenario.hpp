@@ -10,7 +10,7 @@
 
 #include "stridemap/config/keys.hpp"
 #include "stridemap/hybrid/biped3d_system.hpp"
-#include "stridemap/hybrid/cvodes_integrator.hpp"
+#include "stridemap/hybrid/integrator.hpp"
 #include "stridemap/hybrid/planar_systems.hpp"
 #include "stridemap/scenario/control_options.hpp"
 
