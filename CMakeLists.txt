@@ -40,6 +40,7 @@ add_library(stridemap
   src/scenario/integrator_options.cpp
   src/returnmap/return_map.cpp
   src/fixedpoint/fixed_point.cpp
+  src/fixedpoint/limit_cycle.cpp
   src/fixedpoint/design.cpp
   src/floquet/floquet.cpp
   src/report/stability_report.cpp

@@ -22,7 +22,7 @@
 #include "cli_common.hpp"
 #include "stridemap/continuation/branch_switching.hpp"
 #include "stridemap/continuation/continuation.hpp"
-#include "stridemap/fixedpoint/fixed_point.hpp"
+#include "stridemap/fixedpoint/limit_cycle.hpp"
 
 namespace stridemap::cli {
 
@@ -237,12 +237,9 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
   // ---- the starting cycle
   Eigen::VectorXd x0;
   if (!have1) {
-    FixedPointResult r = find_fixed_point(*map, map->initial_state());
-    if (!r.converged) {
-      bool ok = false;
-      const Eigen::VectorXd g = guess_by_iteration(*map, map->initial_state(), 20, &ok);
-      if (ok) r = find_fixed_point(*map, g);
-    }
+    LimitCycleOptions lo;
+    lo.simulation_iterations = 20;
+    const FixedPointResult r = find_limit_cycle(*map, {initial_state_guess(*map)}, lo).fixed_point;
     if (!r.converged) {
       std::cerr << "stridemap continue: no limit cycle at " << key << " = " << g12(p0)
                 << " to start from (from the initial state and after 20 map iterations): " << r.reason << "\n";

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <thread>
 
-#include "stridemap/fixedpoint/fixed_point.hpp"
+#include "stridemap/fixedpoint/limit_cycle.hpp"
 #include "stridemap/floquet/floquet.hpp"
 #include "stridemap/returnmap/return_map.hpp"
 
@@ -119,25 +119,22 @@ StabilityCell solve_cell(ReturnMap& map, const GridAxis& ax, const GridAxis& ay,
   c.y = ay.value(j);
   map.set_parameter(ax.key, c.x);
   map.set_parameter(ay.key, c.y);
-  FixedPointResult r = find_fixed_point(map, guess);
+  // the warm start, then a second guess by simulation from the config's initial state
+  LimitCycleOptions lo;
+  lo.simulation_iterations = 30;
+  FixedPointResult r = find_limit_cycle(map, {{"warm start", guess}}, lo).fixed_point;
   if (!r.converged) {
-    // a second guess by simulation from the config's initial state
-    bool ok = false;
-    const Eigen::VectorXd g = guess_by_iteration(map, map.initial_state(), 30, &ok);
-    if (ok) r = find_fixed_point(map, g);
-    if (!r.converged) {
-      const MapEvaluation ev = map.evaluate(map.initial_state(), false);
-      c.outcome = ev.ok ? "no_cycle" : "falls";
-      c.detail = ev.ok ? r.reason : std::string(outcome_name(ev.outcome));
-      return c;
-    }
+    const MapEvaluation ev = map.evaluate(map.initial_state(), false);
+    c.outcome = ev.ok ? "no_cycle" : "falls";
+    c.detail = ev.ok ? r.reason : std::string(outcome_name(ev.outcome));
+    return c;
   }
   FloquetResult f = floquet_multipliers(r.at.jacobian, map.structural_zero_count(r.at));
   if (!f.stable) {
     // Gaits can coexist: the warm start may have carried an unstable gait into a cell where a stable
     // one exists too. Also try the config's own initial state (the designed gait's basin); a stable
     // cycle found there is the one reported. Deterministic: the same two guesses in the same order.
-    const FixedPointResult r2 = find_fixed_point(map, map.initial_state());
+    const FixedPointResult r2 = find_limit_cycle(map, {initial_state_guess(map)}).fixed_point;
     if (r2.converged) {
       const FloquetResult f2 = floquet_multipliers(r2.at.jacobian, map.structural_zero_count(r2.at));
       if (f2.stable) {

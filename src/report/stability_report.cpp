@@ -1,6 +1,8 @@
 // Stability analysis and its reports (see the header).
 #include "stridemap/report/stability_report.hpp"
 
+#include "stridemap/fixedpoint/limit_cycle.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -84,29 +86,20 @@ std::string solver_description(const FixedPointResult& r) {
 
 StabilityAnalysis analyze_stability(ReturnMap& map, const AnalyzeOptions& opt) {
   StabilityAnalysis a;
+  LimitCycleOptions lo;
+  lo.fixed_point = opt.fixed_point;
+  lo.simulation_iterations = opt.guess_iterations;
+  lo.multiple_shooting_fallback = true;
+  const LimitCycle cycle = find_limit_cycle(map, {initial_state_guess(map)}, lo);
+  a.fixed_point = cycle.fixed_point;
   a.attempts = json::array();
-  const Eigen::VectorXd x0 = map.initial_state();
-  auto attempt = [&](const std::string& label, const Eigen::VectorXd& guess, const std::string& method) {
-    FixedPointOptions fo = opt.fixed_point;
-    fo.method = method;
-    FixedPointResult r = find_fixed_point(map, guess, fo);
-    a.attempts.push_back({{"guess", label},
-                          {"method", method},
-                          {"converged", r.converged},
-                          {"residual", r.residual},
-                          {"iterations", r.iterations},
-                          {"reason", r.reason}});
-    return r;
-  };
-  a.fixed_point = attempt("config initial state", x0, opt.fixed_point.method);
-  if (!a.fixed_point.converged) {
-    bool ok = false;
-    const Eigen::VectorXd g = guess_by_iteration(map, x0, opt.guess_iterations, &ok);
-    if (ok) a.fixed_point = attempt("simulation, " + std::to_string(opt.guess_iterations) + " map iterations", g,
-                                    opt.fixed_point.method);
-  }
-  if (!a.fixed_point.converged && map.steps_per_evaluation() > 1 && opt.fixed_point.method != "multiple")
-    a.fixed_point = attempt("config initial state", x0, "multiple");
+  for (const CycleAttempt& t : cycle.attempts)
+    a.attempts.push_back({{"guess", t.guess},
+                          {"method", t.method},
+                          {"converged", t.converged},
+                          {"residual", t.residual},
+                          {"iterations", t.iterations},
+                          {"reason", t.reason}});
   a.converged = a.fixed_point.converged;
   if (!a.converged) {
     a.verdict = "no limit cycle found";

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "stridemap/scenario/scenario.hpp"
-#include "stridemap/fixedpoint/fixed_point.hpp"
+#include "stridemap/fixedpoint/limit_cycle.hpp"
 #include "stridemap/floquet/floquet.hpp"
 #include "stridemap/hybrid/simulator.hpp"
 #include "stridemap/returnmap/step_summary.hpp"
@@ -126,7 +126,7 @@ GaitReference reference_from(const Config& config, ReturnMap& map, const Eigen::
 GaitReference find_gait_reference(const Config& config, bool need_cycle) {
   auto map = make_return_map(config);
   if (!need_cycle) return reference_from(config, *map, Eigen::VectorXd(), nullptr);
-  const FixedPointResult fp = find_fixed_point(*map, map->initial_state());
+  const FixedPointResult fp = find_limit_cycle(*map, {initial_state_guess(*map)}).fixed_point;
   if (!fp.converged)
     throw NoCycleError("no limit cycle found from initial.q, initial.qd (" + fp.reason +
                              "); set robustness.start=initial to walk from the initial state");
