@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -35,6 +36,17 @@ void write_file_atomic(const std::string& path, const std::string& content);
 void plot_with_script(const std::string& script, const std::string& dir);
 // Creates the directory (and parents) if needed.
 void ensure_directory(const std::string& dir);
+
+// Each adds its subcommand(s) with options, help and a callback that runs it and sets `exit_code`
+// (main lists them in the order of `stridemap --help`).
+void add_simulate_command(CLI::App& app, int& exit_code);
+void add_model_commands(CLI::App& app, int& exit_code);  // model, impact
+void add_analyze_command(CLI::App& app, int& exit_code);
+void add_design_command(CLI::App& app, int& exit_code);
+void add_diagram_commands(CLI::App& app, int& exit_code);  // orbit-diagram, stability-map
+void add_continue_command(CLI::App& app, int& exit_code);
+void add_robustness_command(CLI::App& app, int& exit_code);
+void add_keys_command(CLI::App& app, int& exit_code);
 
 int run_model(const CommonOptions& o, const std::string& q, const std::string& qd, const std::string& side);
 int run_impact(const CommonOptions& o, const std::string& q, const std::string& qd, const std::string& side,

@@ -23,4 +23,30 @@ int run_analyze(const CommonOptions& o, const std::string& markdown_path, const 
   return 0;
 }
 
+void add_analyze_command(CLI::App& app, int& exit_code) {
+  struct Args {
+    CommonOptions common;
+    std::string md_path;
+    ShootingChoice shooting;
+  };
+  auto a = std::make_shared<Args>();
+  auto* sub = app.add_subcommand("analyze", "limit cycle, Floquet multipliers and stability report");
+  add_common(sub, a->common);
+  sub->add_option("--markdown", a->md_path, "also write the report as Markdown to this file");
+  sub->add_option("--method", a->shooting.method, "fixed-point method: single | multiple (shooting)")
+      ->check(CLI::IsMember({"single", "multiple"}));
+  sub->add_option("--segments", a->shooting.segments,
+                  "multiple shooting: a segment per continuous mode (the hip lock starts one) or per step")
+      ->check(CLI::IsMember({"mode", "step"}));
+  sub->add_option("--slices", a->shooting.slices, "multiple shooting: time slices per mode (default 1)")
+      ->check(CLI::Range(1, 64));
+  sub->callback([a, sub, &exit_code] {
+    if (sub->count("--slices") || sub->count("--segments")) {
+      if (a->shooting.method == "single") throw ConfigError("--segments/--slices: need --method multiple");
+      a->shooting.method = "multiple";
+    }
+    exit_code = run_analyze(a->common, a->md_path, a->shooting);
+  });
+}
+
 }  // namespace stridemap::cli

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -358,6 +359,33 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
     return 130;
   }
   return 0;
+}
+
+void add_continue_command(CLI::App& app, int& exit_code) {
+  struct Args {
+    CommonOptions common;
+    std::string key, out;
+    double from = std::numeric_limits<double>::quiet_NaN(), to = 0.0, step = 0.01;
+    long max_points = 200;
+    bool switch_pd = false, plot = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* sub = app.add_subcommand("continue", "branch of limit cycles in one numeric key, bifurcations located");
+  add_common(sub, a->common);
+  sub->add_option("--param", a->key, "numeric config key to continue in (ground.slope, ...)")->required();
+  sub->add_option("--from", a->from, "starting value (default: the config's value)");
+  sub->add_option("--to", a->to, "target value: the branch stops exactly there")->required();
+  sub->add_option("--max-points", a->max_points, "largest number of points on a branch (default 200)");
+  sub->add_option("--out", a->out, "directory for branch.csv, branch.json, bifurcations.json (resumable)");
+  sub->add_option("--step", a->step,
+                  "first arclength step, the range |to - from| counting 1 (default 0.01; adapts in [1e-6, 10] x)");
+  sub->add_flag("--switch-pd", a->switch_pd, "at the first period doubling, also continue the period-2 branch");
+  sub->add_flag("--plot", a->plot, "also draw DIR/branch.png/.svg and multipliers.png/.svg (analysis/plot_branch.py)");
+  sub->callback([a, &exit_code] {
+    if (a->plot && a->out.empty()) throw ConfigError("--plot: needs --out DIR");
+    exit_code = run_continue(a->common, a->key, a->from, a->to, a->max_points, a->out, a->step, a->switch_pd);
+    if (exit_code == 0 && a->plot) plot_with_script("plot_branch.py", a->out);
+  });
 }
 
 }  // namespace stridemap::cli

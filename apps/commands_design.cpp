@@ -77,4 +77,19 @@ int run_design(const CommonOptions& o, const std::string& free_s, const std::str
   return r.converged ? 0 : 1;
 }
 
+void add_design_command(CLI::App& app, int& exit_code) {
+  struct Args {
+    CommonOptions common;
+    std::string free_keys, targets;
+    bool guess_sim = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* sub = app.add_subcommand("design", "solve for free parameters so that the limit cycle hits targets");
+  add_common(sub, a->common);
+  sub->add_option("--free", a->free_keys, "comma-separated numeric config keys to solve for")->required();
+  sub->add_option("--target", a->targets, "comma-separated FEATURE=VALUE (q2=-0.19,step_time=0.725)")->required();
+  sub->add_flag("--guess-by-simulation", a->guess_sim, "start from the state after 20 map iterations");
+  sub->callback([a, &exit_code] { exit_code = run_design(a->common, a->free_keys, a->targets, a->guess_sim); });
+}
+
 }  // namespace stridemap::cli

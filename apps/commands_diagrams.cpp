@@ -254,4 +254,46 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
   return 0;
 }
 
+void add_diagram_commands(CLI::App& app, int& exit_code) {
+  struct OrbitArgs {
+    CommonOptions common;
+    OrbitDiagramOptions od;
+    std::string out;
+    bool plot = false;
+  };
+  auto o = std::make_shared<OrbitArgs>();
+  auto* orbit = app.add_subcommand("orbit-diagram", "brute-force orbit diagram: per-step values past transients");
+  add_common(orbit, o->common);
+  orbit->add_option("--param", o->od.key, "numeric config key to sweep")->required();
+  orbit->add_option("--from", o->od.from, "first value")->required();
+  orbit->add_option("--to", o->od.to, "last value")->required();
+  orbit->add_option("--n", o->od.n, "number of values (default 50)");
+  orbit->add_option("--transient", o->od.transient, "map evaluations discarded per value (default 400)");
+  orbit->add_option("--record", o->od.record, "map evaluations recorded per value (default 64)");
+  orbit->add_option("--out", o->out, "output directory for orbit.csv, orbit.json");
+  orbit->add_flag("--plot", o->plot, "also draw DIR/orbit_diagram.png/.svg (analysis/plot_orbit_diagram.py)");
+  orbit->callback([o, &exit_code] { exit_code = run_orbit_diagram(o->common, o->od, o->out, o->plot); });
+
+  struct MapArgs {
+    CommonOptions common;
+    std::string x, y, out;
+    int threads = 0;
+    bool plot = false, boundaries = false;
+  };
+  auto m = std::make_shared<MapArgs>();
+  auto* smap = app.add_subcommand("stability-map", "outcome, spectral radius and period on a grid of two parameters");
+  add_common(smap, m->common);
+  smap->add_option("--x", m->x, "KEY:FROM:TO:N")->required();
+  smap->add_option("--y", m->y, "KEY:FROM:TO:N")->required();
+  smap->add_option("--threads", m->threads, "worker threads (default: all cores); results do not depend on it");
+  smap->add_option("--out", m->out, "output directory for stability_map.csv, stability_map.json");
+  smap->add_flag("--plot", m->plot, "also draw DIR/stability_map.png/.svg (analysis/plot_stability_map.py)");
+  smap->add_flag("--boundaries", m->boundaries,
+                 "also trace the fold / period-doubling / Neimark-Sacker curves (each row continued in the x key; "
+                 "DIR/boundaries.json, boundaries.csv; drawn by --plot)");
+  smap->callback([m, &exit_code] {
+    exit_code = run_stability_map(m->common, m->x, m->y, m->threads, m->out, m->plot, m->boundaries);
+  });
+}
+
 }  // namespace stridemap::cli

@@ -258,4 +258,29 @@ int run_impact(const CommonOptions& o, const std::string& qs, const std::string&
   return 0;
 }
 
+void add_model_commands(CLI::App& app, int& exit_code) {
+  struct Args {
+    CommonOptions common;
+    std::string q, qd, side = "right";
+    bool inverse = false;
+  };
+  auto m = std::make_shared<Args>();
+  auto* model = app.add_subcommand("model", "evaluate the model at one state: M, C, g, energies, toe, CoM");
+  add_common(model, m->common);
+  model->add_option("--q", m->q, "joint angles, comma separated")->required();
+  model->add_option("--qd", m->qd, "joint rates, comma separated")->required();
+  model->add_option("--side", m->side, "support side (biped3d)")->check(CLI::IsMember({"left", "right"}));
+  model->callback([m, &exit_code] { exit_code = run_model(m->common, m->q, m->qd, m->side); });
+
+  auto i = std::make_shared<Args>();
+  auto* impact = app.add_subcommand("impact", "heel-strike impact map (or its inverse) at one state");
+  add_common(impact, i->common);
+  impact->add_option("--q", i->q, "joint angles (pre-impact; with --inverse post-impact)")->required();
+  impact->add_option("--qd", i->qd, "joint rates (pre-impact; with --inverse post-impact)")->required();
+  impact->add_option("--side", i->side, "support side before impact (with --inverse: after)")
+      ->check(CLI::IsMember({"left", "right"}));
+  impact->add_flag("--inverse", i->inverse, "pre-impact rates from post-impact ones (the paper's Eq. 25)");
+  impact->callback([i, &exit_code] { exit_code = run_impact(i->common, i->q, i->qd, i->side, i->inverse); });
+}
+
 }  // namespace stridemap::cli

@@ -339,4 +339,34 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
   return complete ? 0 : 1;
 }
 
+void add_robustness_command(CLI::App& app, int& exit_code) {
+  struct Args {
+    CommonOptions common;
+    std::string measure, out, along;
+    int threads = 0;
+    std::vector<std::string> compare;
+    bool plot = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* sub = app.add_subcommand("robustness", "robustness under disturbances: survival, push limits, recovery, "
+                                               "gait sensitivity norm, basin slices, first-passage time");
+  add_common(sub, a->common);
+  std::string choices;
+  for (const std::string& n : measure_names()) choices += (choices.empty() ? "" : " | ") + n;
+  sub->add_option("--measure", a->measure, choices)->required()->check(CLI::IsMember(measure_names()));
+  sub->add_option("--out", a->out, "directory for MEASURE.csv, MEASURE.json and the resumable journals");
+  sub->add_option("--threads", a->threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--along", a->along,
+                  "KEY=FROM:TO:COUNT: the measure at COUNT values of KEY, on the limit cycle continued along its "
+                  "branch (sets robustness.along.*); writes MEASURE_along.csv/json");
+  sub->add_option("--compare", a->compare,
+                  "another config (repeatable): the same measure on it with this config's disturbance and "
+                  "robustness settings (its own robustness.start), side by side; writes MEASURE_compare.csv/json");
+  sub->add_flag("--plot", a->plot, "also draw the figures of DIR (analysis/plot_robustness.py)");
+  sub->callback([a, &exit_code] {
+    exit_code = run_robustness(a->common, a->measure, a->out, a->threads, a->along, a->compare, a->plot);
+  });
+}
+
 }  // namespace stridemap::cli

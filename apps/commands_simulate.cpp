@@ -202,4 +202,18 @@ int run_simulate(const CommonOptions& o, long steps_opt, const std::string& out_
   return 0;
 }
 
+void add_simulate_command(CLI::App& app, int& exit_code) {
+  struct Args {
+    CommonOptions common;
+    long steps = -1;
+    std::string out_dir;
+  };
+  auto a = std::make_shared<Args>();
+  auto* sub = app.add_subcommand("simulate", "simulate steps of a walking model; writes trajectory and step CSVs");
+  add_common(sub, a->common);
+  sub->add_option("--steps", a->steps, "number of steps (default: simulate.steps)");
+  sub->add_option("--out", a->out_dir, "output directory for trajectory.csv, steps.csv, summary.json");
+  sub->callback([a, &exit_code] { exit_code = run_simulate(a->common, a->steps, a->out_dir); });
+}
+
 }  // namespace stridemap::cli
