@@ -15,6 +15,7 @@
 #include "cli_common.hpp"
 #include "stridemap/robustness/along.hpp"
 #include "stridemap/robustness/disturbance.hpp"
+#include "stridemap/robustness/measure.hpp"
 #include "stridemap/robustness/measures.hpp"
 
 namespace stridemap::cli {
@@ -31,76 +32,7 @@ void print_text(const MeasureResult& r) {
     if (ref.contains("spectral_radius")) std::printf(", spectral radius %.4f", ref["spectral_radius"].get<double>());
     std::printf("\n");
   }
-  if (r.measure == "survival" || r.measure == "recovery") {
-    std::printf("%ld/%ld samples survived %ld steps (mean steps %.2f, recovered %ld)\n", s["survived"].get<long>(),
-                s["samples_done"].get<long>(), s["steps_required"].get<long>(), s["mean_steps"].get<double>(),
-                s["recovered"].get<long>());
-    for (const auto& [k, v] : s["outcomes"].items()) std::printf("  %-18s %ld\n", k.c_str(), v.get<long>());
-    if (r.records.size() == 1 && !r.records[0].is_null()) {
-      const json& x = r.records[0];
-      std::printf("outcome: %s after %ld steps", x["outcome"].get<std::string>().c_str(), x["steps"].get<long>());
-      if (!x["steps_to_recover"].is_null()) std::printf("; back within tolerance after %ld steps", x["steps_to_recover"].get<long>());
-      std::printf("\n");
-    }
-  } else if (r.measure == "push_limit") {
-    std::printf("%-10s %6s %10s %12s %12s  %s\n", "direction", "phase", "time[s]", "survived", "fell", "fall");
-    for (const json& x : r.records) {
-      if (x.is_null()) continue;
-      std::printf("%-10s %6.3f %10.5f %12s %12s  %s\n", x["direction"].get<std::string>().c_str(), x["phase"].get<double>(),
-                  x["push_time"].get<double>(), x["survived"].is_null() ? "-" : std::to_string(x["survived"].get<double>()).c_str(),
-                  x["fell"].is_null() ? "none" : std::to_string(x["fell"].get<double>()).c_str(),
-                  x["fall"].is_null() ? "" : x["fall"]["outcome"].get<std::string>().c_str());
-    }
-  } else if (r.measure == "push_map") {
-    for (const json& p : s["per_phase"])
-      std::printf("phase %.3f: every push up to %s N s survived\n", p["phase"].get<double>(),
-                  p["largest_survived_from_zero"].is_null() ? "(none)" : p["largest_survived_from_zero"].dump().c_str());
-  } else if (r.measure == "gsn") {
-    std::printf("gait sensitivity norm (%s, %s): linearised %.6g, simulated %.6g (relative difference %.2e)\n",
-                s["disturbance"].get<std::string>().c_str(), s["units"].get<std::string>().c_str(),
-                s["gsn_linear"].get<double>(), s["gsn_simulated"].get<double>(), s["relative_difference"].get<double>());
-  } else if (r.measure == "basin") {
-    std::printf("basin slice %s x %s, %ld x %ld cells: %.1f%% survived, %.1f%% converged to the cycle\n",
-                s["axes"][0].get<std::string>().c_str(), s["axes"][1].get<std::string>().c_str(), s["cells"].get<long>(),
-                s["cells"].get<long>(), 100 * s["survived_fraction"].get<double>(), 100 * s["converged_fraction"].get<double>());
-  } else if (r.measure == "mfpt") {
-    for (const json& e : s["results"]) {
-      std::printf("roughness %.6g: Markov chain %s, Monte Carlo %s", e["roughness"].get<double>(),
-                  e.contains("markov") ? std::to_string(e["markov"].get<double>()).c_str() : "-",
-                  e.contains("monte_carlo") && !e["monte_carlo"].is_null() ? std::to_string(e["monte_carlo"].get<double>()).c_str() : "-");
-      if (e.contains("ci") && !e["ci"][0].is_null() && !e["ci"][1].is_null())
-        std::printf(" [%.4g, %.4g]", e["ci"][0].get<double>(), e["ci"][1].get<double>());
-      if (e.contains("markov_within_ci")) std::printf(" (%s)", e["markov_within_ci"].get<bool>() ? "agree" : "disagree");
-      std::printf(" steps\n");
-      if (e.contains("markov_states")) {
-        std::printf("  the chain on %ld sampled states (%ld generations; snaps %.3g on average, %.3g at most, in "
-                    "standard deviations of the next state)\n",
-                    e["markov_states"].get<long>(), e["sampled_generations"].get<long>(),
-                    e["sampled_snap_mean"].get<double>(), e["sampled_snap_max"].get<double>());
-        if (e.contains("sampled_rounds") && e["sampled_rounds"].size() > 1) {
-          const json& rounds = e["sampled_rounds"];
-          std::printf("  the chain over its refinement rounds:");
-          for (size_t k = 0; k < rounds.size(); ++k)
-            std::printf("%s %.4g (%ld nodes)", k == 0 ? "" : ",", rounds[k]["markov"].get<double>(),
-                        rounds[k]["nodes"].get<long>());
-          const double last = rounds[rounds.size() - 1]["markov"].get<double>();
-          const double before = rounds[rounds.size() - 2]["markov"].get<double>();
-          const double change = std::abs(last - before) / std::max(std::abs(last), 1e-300);
-          std::printf("\n  the last round moved the chain by %.2g%%\n", 100.0 * change);
-          if (change > 0.01)
-            std::printf("  warning: the chain still moves by more than 1%% per refinement round: raise "
-                        "robustness.mfpt.refine_rounds\n");
-        }
-        if (e["sampled_budget_reached"].get<bool>())
-          std::printf("  warning: robustness.mfpt.max_nodes reached (%ld end states left out): raise it, or the "
-                      "spacing\n",
-                      e["sampled_budget_left_out"].get<long>());
-      }
-      if (e.contains("markov_exit_probability"))
-        std::printf("  the chain's walks leave its sampled states (counted as falls) with probability %.3g\n",
-                    e["markov_exit_probability"].get<double>());
-    }
-  }
+  std::fputs(find_measure(r.measure).text(r).c_str(), stdout);
   if (!r.complete) std::printf("incomplete: rerun the same command to continue\n");
 }
 

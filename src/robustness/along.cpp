@@ -6,12 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <map>
 #include <optional>
 
 #include "stridemap/scenario/scenario.hpp"
 #include "stridemap/continuation/continuation.hpp"
 #include "stridemap/robustness/disturbance.hpp"
+#include "stridemap/robustness/measure.hpp"
 #include "stridemap/robustness/walker.hpp"
 
 namespace stridemap {
@@ -37,12 +37,6 @@ namespace {
 std::string g12(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.12g", v);
-  return b;
-}
-
-std::string g6(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%g", v);
   return b;
 }
 
@@ -142,69 +136,7 @@ AlongSpec along_spec(const Config& config) {
 }
 
 std::vector<std::pair<std::string, json>> headline_figures(const MeasureResult& r) {
-  std::vector<std::pair<std::string, json>> f;
-  const json& s = r.summary;
-  if (r.measure == "survival" || r.measure == "recovery") {
-    const long done = s["samples_done"].get<long>();
-    f.emplace_back("survival_fraction", s["survival_fraction"]);
-    f.emplace_back("mean_steps", s["mean_steps"]);
-    f.emplace_back("recovered_fraction", done ? json(double(s["recovered"].get<long>()) / double(done)) : json());
-    if (r.records.size() == 1 && !r.records[0].is_null()) {
-      f.emplace_back("outcome", r.records[0]["outcome"]);
-      f.emplace_back("steps_to_recover", r.records[0]["steps_to_recover"]);
-    }
-  } else if (r.measure == "push_limit") {
-    // per direction: the largest push survived at its weakest phase (and which), at its strongest,
-    // then every phase
-    std::vector<std::string> dirs;
-    std::map<std::string, std::vector<const json*>> by;
-    for (const json& rec : r.records) {
-      if (rec.is_null()) continue;
-      const std::string d = rec["direction"].get<std::string>();
-      if (!by.count(d)) dirs.push_back(d);
-      by[d].push_back(&rec);
-    }
-    for (const std::string& d : dirs) {
-      double lo = std::numeric_limits<double>::infinity(), hi = -1.0, weakest = 0.0;
-      for (const json* rec : by[d]) {
-        const double v = (*rec)["survived"].is_null() ? 0.0 : (*rec)["survived"].get<double>();
-        if (v < lo) {
-          lo = v;
-          weakest = (*rec)["phase"].get<double>();
-        }
-        hi = std::max(hi, v);
-      }
-      f.emplace_back(d + "_min", lo);
-      f.emplace_back(d + "_weakest_phase", weakest);
-      f.emplace_back(d + "_max", hi);
-    }
-    for (const std::string& d : dirs)
-      for (const json* rec : by[d]) f.emplace_back(d + "@" + g6((*rec)["phase"].get<double>()), (*rec)["survived"]);
-  } else if (r.measure == "push_map") {
-    double lo = std::numeric_limits<double>::infinity();
-    for (const json& p : s["per_phase"]) {
-      const json& v = p["largest_survived_from_zero"];
-      f.emplace_back("from_zero@" + g6(p["phase"].get<double>()), v);
-      lo = std::min(lo, v.is_null() ? 0.0 : v.get<double>());
-    }
-    f.insert(f.begin(), std::make_pair(std::string("from_zero_min"), number_or_null(lo)));
-  } else if (r.measure == "gsn") {
-    f.emplace_back("gsn_linear", s["gsn_linear"]);
-    f.emplace_back("gsn_simulated", s["gsn_simulated"]);
-    f.emplace_back("gsn_relative_difference", s["relative_difference"]);
-  } else if (r.measure == "basin") {
-    f.emplace_back("survived_fraction", s["survived_fraction"]);
-    f.emplace_back("converged_fraction", s["converged_fraction"]);
-  } else if (r.measure == "mfpt") {
-    for (const json& e : s["results"]) {
-      const std::string at = "@" + g6(e["roughness"].get<double>());
-      f.emplace_back("markov" + at, e.contains("markov") ? e["markov"] : json());
-      f.emplace_back("monte_carlo" + at, e.contains("monte_carlo") ? e["monte_carlo"] : json());
-      f.emplace_back("ci_low" + at, e.contains("ci") ? e["ci"][0] : json());
-      f.emplace_back("ci_high" + at, e.contains("ci") ? e["ci"][1] : json());
-    }
-  }
-  return f;
+  return find_measure(r.measure).headline(r);
 }
 
 MeasureTable run_along(const std::string& measure, const Config& config, const SweepOptions& base) {

@@ -138,6 +138,20 @@ MeasureResult run_gsn(const Config& config, const SweepOptions&, const GaitRefer
   return r;
 }
 
+HeadlineFigures gsn_headline(const MeasureResult& r) {
+  const json& s = r.summary;
+  return {{"gsn_linear", s["gsn_linear"]},
+          {"gsn_simulated", s["gsn_simulated"]},
+          {"gsn_relative_difference", s["relative_difference"]}};
+}
+
+std::string gsn_text(const MeasureResult& r) {
+  const json& s = r.summary;
+  return format("gait sensitivity norm (%s, %s): linearised %.6g, simulated %.6g (relative difference %.2e)\n",
+                s["disturbance"].get<std::string>().c_str(), s["units"].get<std::string>().c_str(),
+                s["gsn_linear"].get<double>(), s["gsn_simulated"].get<double>(), s["relative_difference"].get<double>());
+}
+
 }  // namespace stridemap::robustness_detail
 
 namespace stridemap {

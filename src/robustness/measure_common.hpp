@@ -6,6 +6,7 @@
 
 #include "stridemap/config/config.hpp"
 #include "stridemap/robustness/disturbance.hpp"
+#include "stridemap/robustness/measure.hpp"
 #include "stridemap/robustness/measures.hpp"
 #include "stridemap/robustness/sweep.hpp"
 #include "stridemap/robustness/walker.hpp"
@@ -48,7 +49,16 @@ struct WalkFigures {
 WalkFigures walk_from_reference(DisturbedWalker& w, const Context& c, const DisturbanceSpec& spec, std::uint64_t sample,
                                 const Eigen::VectorXd& x0, bool keep_deviations);
 
+// printf into a string (the measures' text summaries); "%g" of a number (figure names such as NAME@PHASE).
+std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string g6(double v);
+
+// The measures implemented apart (registered in measures.cpp).
 MeasureResult run_gsn(const Config& config, const SweepOptions& sweep, const GaitReference* given);
+HeadlineFigures gsn_headline(const MeasureResult& r);
+std::string gsn_text(const MeasureResult& r);
 MeasureResult run_mfpt(const Config& config, const SweepOptions& sweep, const GaitReference* given);
+HeadlineFigures mfpt_headline(const MeasureResult& r);
+std::string mfpt_text(const MeasureResult& r);
 
 }  // namespace stridemap::robustness_detail

@@ -1,8 +1,11 @@
-// Survival, recovery, push map, push limit and basin slices; the measure dispatcher and CSV output.
+// Survival, recovery, push map, push limit and basin slices (run, headline figures, text); the registry
+// of every measure (robustness/measure.hpp), the dispatcher and CSV output.
 #include "stridemap/robustness/measures.hpp"
 
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -141,6 +144,21 @@ WalkFigures walk_from_reference(DisturbedWalker& w, const Context& c, const Dist
   f.walk = w.walk(x0, c.ref.side, c.steps, dist, on_step);
   return f;
 }
+
+std::string format(const char* fmt, ...) {
+  va_list args, again;
+  va_start(args, fmt);
+  va_copy(again, args);
+  const int n = std::vsnprintf(nullptr, 0, fmt, args);
+  va_end(args);
+  std::string s(static_cast<size_t>(std::max(n, 0)) + 1, '\0');
+  std::vsnprintf(s.data(), s.size(), fmt, again);
+  va_end(again);
+  s.resize(s.size() - 1);
+  return s;
+}
+
+std::string g6(double v) { return format("%g", v); }
 
 }  // namespace robustness_detail
 
@@ -427,24 +445,159 @@ MeasureResult run_basin(const Config& config, const SweepOptions& base, const Ga
   return r;
 }
 
+HeadlineFigures survival_headline(const MeasureResult& r) {
+  HeadlineFigures f;
+  const json& s = r.summary;
+  const long done = s["samples_done"].get<long>();
+  f.emplace_back("survival_fraction", s["survival_fraction"]);
+  f.emplace_back("mean_steps", s["mean_steps"]);
+  f.emplace_back("recovered_fraction", done ? json(double(s["recovered"].get<long>()) / double(done)) : json());
+  if (r.records.size() == 1 && !r.records[0].is_null()) {
+    f.emplace_back("outcome", r.records[0]["outcome"]);
+    f.emplace_back("steps_to_recover", r.records[0]["steps_to_recover"]);
+  }
+  return f;
+}
+
+std::string survival_text(const MeasureResult& r) {
+  const json& s = r.summary;
+  std::string t = format("%ld/%ld samples survived %ld steps (mean steps %.2f, recovered %ld)\n", s["survived"].get<long>(),
+                         s["samples_done"].get<long>(), s["steps_required"].get<long>(), s["mean_steps"].get<double>(),
+                         s["recovered"].get<long>());
+  for (const auto& [k, v] : s["outcomes"].items()) t += format("  %-18s %ld\n", k.c_str(), v.get<long>());
+  if (r.records.size() == 1 && !r.records[0].is_null()) {
+    const json& x = r.records[0];
+    t += format("outcome: %s after %ld steps", x["outcome"].get<std::string>().c_str(), x["steps"].get<long>());
+    if (!x["steps_to_recover"].is_null())
+      t += format("; back within tolerance after %ld steps", x["steps_to_recover"].get<long>());
+    t += "\n";
+  }
+  return t;
+}
+
+// Per direction: the largest push survived at its weakest phase (and which), at its strongest, then
+// every phase.
+HeadlineFigures push_limit_headline(const MeasureResult& r) {
+  HeadlineFigures f;
+  std::vector<std::string> dirs;
+  std::map<std::string, std::vector<const json*>> by;
+  for (const json& rec : r.records) {
+    if (rec.is_null()) continue;
+    const std::string d = rec["direction"].get<std::string>();
+    if (!by.count(d)) dirs.push_back(d);
+    by[d].push_back(&rec);
+  }
+  for (const std::string& d : dirs) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -1.0, weakest = 0.0;
+    for (const json* rec : by[d]) {
+      const double v = (*rec)["survived"].is_null() ? 0.0 : (*rec)["survived"].get<double>();
+      if (v < lo) {
+        lo = v;
+        weakest = (*rec)["phase"].get<double>();
+      }
+      hi = std::max(hi, v);
+    }
+    f.emplace_back(d + "_min", lo);
+    f.emplace_back(d + "_weakest_phase", weakest);
+    f.emplace_back(d + "_max", hi);
+  }
+  for (const std::string& d : dirs)
+    for (const json* rec : by[d]) f.emplace_back(d + "@" + g6((*rec)["phase"].get<double>()), (*rec)["survived"]);
+  return f;
+}
+
+std::string push_limit_text(const MeasureResult& r) {
+  std::string t = format("%-10s %6s %10s %12s %12s  %s\n", "direction", "phase", "time[s]", "survived", "fell", "fall");
+  for (const json& x : r.records) {
+    if (x.is_null()) continue;
+    t += format("%-10s %6.3f %10.5f %12s %12s  %s\n", x["direction"].get<std::string>().c_str(), x["phase"].get<double>(),
+                x["push_time"].get<double>(), x["survived"].is_null() ? "-" : std::to_string(x["survived"].get<double>()).c_str(),
+                x["fell"].is_null() ? "none" : std::to_string(x["fell"].get<double>()).c_str(),
+                x["fall"].is_null() ? "" : x["fall"]["outcome"].get<std::string>().c_str());
+  }
+  return t;
+}
+
+HeadlineFigures push_map_headline(const MeasureResult& r) {
+  HeadlineFigures f;
+  double lo = std::numeric_limits<double>::infinity();
+  for (const json& p : r.summary["per_phase"]) {
+    const json& v = p["largest_survived_from_zero"];
+    f.emplace_back("from_zero@" + g6(p["phase"].get<double>()), v);
+    lo = std::min(lo, v.is_null() ? 0.0 : v.get<double>());
+  }
+  f.insert(f.begin(), std::make_pair(std::string("from_zero_min"), std::isfinite(lo) ? json(lo) : json()));
+  return f;
+}
+
+std::string push_map_text(const MeasureResult& r) {
+  std::string t;
+  for (const json& p : r.summary["per_phase"])
+    t += format("phase %.3f: every push up to %s N s survived\n", p["phase"].get<double>(),
+                p["largest_survived_from_zero"].is_null() ? "(none)" : p["largest_survived_from_zero"].dump().c_str());
+  return t;
+}
+
+HeadlineFigures basin_headline(const MeasureResult& r) {
+  return {{"survived_fraction", r.summary["survived_fraction"]}, {"converged_fraction", r.summary["converged_fraction"]}};
+}
+
+std::string basin_text(const MeasureResult& r) {
+  const json& s = r.summary;
+  return format("basin slice %s x %s, %ld x %ld cells: %.1f%% survived, %.1f%% converged to the cycle\n",
+                s["axes"][0].get<std::string>().c_str(), s["axes"][1].get<std::string>().c_str(), s["cells"].get<long>(),
+                s["cells"].get<long>(), 100 * s["survived_fraction"].get<double>(),
+                100 * s["converged_fraction"].get<double>());
+}
+
+MeasureResult run_survival_measure(const Config& c, const SweepOptions& o, const GaitReference* g) {
+  return run_survival("survival", c, o, g);
+}
+MeasureResult run_recovery_measure(const Config& c, const SweepOptions& o, const GaitReference* g) {
+  return run_survival("recovery", c, o, g);
+}
+
 }  // namespace
 
+const std::vector<Measure>& measures() {
+  static const std::vector<Measure> all = {
+      {"survival", "walks under the configured disturbances: steps walked, falls, recovery to the cycle",
+       run_survival_measure, survival_headline, survival_text, ""},
+      {"recovery", "survival with the distance to the cycle after every step", run_recovery_measure, survival_headline,
+       survival_text, ""},
+      {"push_map", "survival over a grid of push magnitudes and phases", run_push_map, push_map_headline, push_map_text,
+       "push_map"},
+      {"push_limit", "the largest push survived, per direction and phase", run_push_limit, push_limit_headline,
+       push_limit_text, "push_limit"},
+      {"gsn", "gait sensitivity norm, linearised and simulated", run_gsn, gsn_headline, gsn_text, ""},
+      {"basin", "a 2D slice of the basin of attraction around the cycle's post-impact state", run_basin, basin_headline,
+       basin_text, "basin"},
+      {"mfpt", "mean first-passage time on random terrain, Markov chain and Monte Carlo", run_mfpt, mfpt_headline,
+       mfpt_text, "mfpt"},
+  };
+  return all;
+}
+
 const std::vector<std::string>& measure_names() {
-  static const std::vector<std::string> n = {"survival", "recovery", "push_map", "push_limit", "gsn", "basin", "mfpt"};
+  static const std::vector<std::string> n = [] {
+    std::vector<std::string> names;
+    for (const Measure& m : measures()) names.push_back(m.name);
+    return names;
+  }();
   return n;
+}
+
+const Measure& find_measure(const std::string& name) {
+  for (const Measure& m : measures())
+    if (m.name == name) return m;
+  std::string known;
+  for (const auto& n : measure_names()) known += (known.empty() ? "" : ", ") + n;
+  throw ConfigError("--measure: unknown measure '" + name + "' (known: " + known + ")");
 }
 
 MeasureResult run_measure(const std::string& measure, const Config& config, const SweepOptions& sweep,
                           const GaitReference* reference) {
-  if (measure == "survival" || measure == "recovery") return run_survival(measure, config, sweep, reference);
-  if (measure == "push_map") return run_push_map(config, sweep, reference);
-  if (measure == "push_limit") return run_push_limit(config, sweep, reference);
-  if (measure == "basin") return run_basin(config, sweep, reference);
-  if (measure == "gsn") return run_gsn(config, sweep, reference);
-  if (measure == "mfpt") return run_mfpt(config, sweep, reference);
-  std::string known;
-  for (const auto& n : measure_names()) known += (known.empty() ? "" : ", ") + n;
-  throw ConfigError("--measure: unknown measure '" + measure + "' (known: " + known + ")");
+  return find_measure(measure).run(config, sweep, reference);
 }
 
 std::string measure_csv(const MeasureResult& r) {

@@ -81,7 +81,8 @@ MeasureTable run_compare(const std::string& measure, const std::vector<std::pair
 // `target` with every disturbance.* and robustness.* key of `source` except robustness.start.
 Config with_sections_of(const Config& target, const Config& source);
 
-// The figures that summarise a measure's result, in a fixed order (name, number or null).
+// The figures that summarise a measure's result, in a fixed order (name, number or null): its
+// Measure::headline (robustness/measure.hpp).
 std::vector<std::pair<std::string, nlohmann::json>> headline_figures(const MeasureResult& r);
 
 // CSV of the rows (measure_csv's format).

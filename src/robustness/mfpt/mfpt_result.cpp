@@ -2,6 +2,9 @@
 // and records `stridemap robustness --measure mfpt` writes; field names are the output's contract.
 #include "mfpt_result.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace stridemap::robustness_detail {
 
 std::optional<bool> MfptAtRoughness::chain_within_interval() const {
@@ -78,6 +81,67 @@ MeasureResult to_measure_result(const MfptResult& result, const json& reference)
   r.computed = result.computed;
   r.resumed = result.resumed;
   return r;
+}
+
+HeadlineFigures mfpt_headline(const MeasureResult& r) {
+  HeadlineFigures f;
+  for (const json& e : r.summary["results"]) {
+    const std::string at = "@" + g6(e["roughness"].get<double>());
+    f.emplace_back("markov" + at, e.contains("markov") ? e["markov"] : json());
+    f.emplace_back("monte_carlo" + at, e.contains("monte_carlo") ? e["monte_carlo"] : json());
+    f.emplace_back("ci_low" + at, e.contains("ci") ? e["ci"][0] : json());
+    f.emplace_back("ci_high" + at, e.contains("ci") ? e["ci"][1] : json());
+  }
+  return f;
+}
+
+namespace {
+
+// How the sampled chain was built and whether its refinement has settled (warnings say what to raise).
+std::string chain_text(const json& e) {
+  std::string t = format("  the chain on %ld sampled states (%ld generations; snaps %.3g on average, %.3g at most, in "
+                         "standard deviations of the next state)\n",
+                         e["markov_states"].get<long>(), e["sampled_generations"].get<long>(),
+                         e["sampled_snap_mean"].get<double>(), e["sampled_snap_max"].get<double>());
+  if (e.contains("sampled_rounds") && e["sampled_rounds"].size() > 1) {
+    const json& rounds = e["sampled_rounds"];
+    t += "  the chain over its refinement rounds:";
+    for (size_t k = 0; k < rounds.size(); ++k)
+      t += format("%s %.4g (%ld nodes)", k == 0 ? "" : ",", rounds[k]["markov"].get<double>(), rounds[k]["nodes"].get<long>());
+    const double last = rounds[rounds.size() - 1]["markov"].get<double>();
+    const double before = rounds[rounds.size() - 2]["markov"].get<double>();
+    const double change = std::abs(last - before) / std::max(std::abs(last), 1e-300);
+    t += format("\n  the last round moved the chain by %.2g%%\n", 100.0 * change);
+    if (change > 0.01)
+      t += "  warning: the chain still moves by more than 1% per refinement round: raise "
+           "robustness.mfpt.refine_rounds\n";
+  }
+  if (e["sampled_budget_reached"].get<bool>())
+    t += format("  warning: robustness.mfpt.max_nodes reached (%ld end states left out): raise it, or the spacing\n",
+                e["sampled_budget_left_out"].get<long>());
+  return t;
+}
+
+}  // namespace
+
+std::string mfpt_text(const MeasureResult& r) {
+  std::string t;
+  for (const json& e : r.summary["results"]) {
+    t += format("roughness %.6g: Markov chain %s, Monte Carlo %s", e["roughness"].get<double>(),
+                e.contains("markov") ? std::to_string(e["markov"].get<double>()).c_str() : "-",
+                e.contains("monte_carlo") && !e["monte_carlo"].is_null()
+                    ? std::to_string(e["monte_carlo"].get<double>()).c_str()
+                    : "-");
+    if (e.contains("ci") && !e["ci"][0].is_null() && !e["ci"][1].is_null())
+      t += format(" [%.4g, %.4g]", e["ci"][0].get<double>(), e["ci"][1].get<double>());
+    if (e.contains("markov_within_ci")) t += format(" (%s)", e["markov_within_ci"].get<bool>() ? "agree" : "disagree");
+    t += " steps\n";
+    if (e.contains("markov_states")) t += chain_text(e);
+    if (e.contains("markov_exit_probability"))
+      t += format("  the chain's walks leave its sampled states (counted as falls) with probability %.3g\n",
+                  e["markov_exit_probability"].get<double>());
+  }
+  return t;
 }
 
 }  // namespace stridemap::robustness_detail
