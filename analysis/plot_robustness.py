@@ -135,22 +135,36 @@ def mfpt(d, j):
     save(fig, d, "mfpt")
 
 
-# headline figures drawn against the parameter, per measure: (figure names, axis label)
-def along_figures(measure, names):
-    if measure == "push_limit":
-        return [n for n in names if n.endswith("_min")], "largest push survived [N s]"
-    if measure in ("survival", "recovery"):
-        return ["mean_steps"], "mean steps walked"
-    if measure == "gsn":
-        return ["gsn_linear", "gsn_simulated"], "gait sensitivity norm"
-    if measure == "basin":
-        return ["survived_fraction", "converged_fraction"], "fraction of the slice"
-    if measure == "push_map":
-        return ["from_zero_min"], "every push survived up to [N s] (weakest phase)"
-    if measure == "mfpt":
-        return [n for n in names if n.startswith("markov@") or n.startswith("monte_carlo@")], \
-            "mean first-passage time [steps]"
-    return names, measure
+# The measures' figures: MEASURE.json -> its plot (stridemap's Measure::plot names the same ones).
+PLOTS = {"push_map": push_map, "push_limit": push_limit, "basin": basin, "mfpt": mfpt}
+
+
+def pick(*names):
+    return lambda all_names: list(names)
+
+
+def pick_prefixed(*prefixes):
+    return lambda all_names: [n for n in all_names if n.startswith(prefixes)]
+
+
+# Along a branch, per measure: the headline figures drawn against the parameter, the axis label, and
+# what else the figure shows (band: up to NAME_max; fractions: survival and recovery on a second axis;
+# log: a log axis whatever the spread).
+ALONG = {
+    "push_limit": dict(figures=lambda names: [n for n in names if n.endswith("_min")],
+                       ylabel="largest push survived [N s]", band=True),
+    "survival": dict(figures=pick("mean_steps"), ylabel="mean steps walked", fractions=True),
+    "recovery": dict(figures=pick("mean_steps"), ylabel="mean steps walked", fractions=True),
+    "gsn": dict(figures=pick("gsn_linear", "gsn_simulated"), ylabel="gait sensitivity norm"),
+    "basin": dict(figures=pick("survived_fraction", "converged_fraction"), ylabel="fraction of the slice"),
+    "push_map": dict(figures=pick("from_zero_min"), ylabel="every push survived up to [N s] (weakest phase)"),
+    "mfpt": dict(figures=pick_prefixed("markov@", "monte_carlo@"), ylabel="mean first-passage time [steps]", log=True),
+}
+
+
+def along_style(measure, names):
+    style = ALONG.get(measure, dict(figures=lambda n: n, ylabel=measure))
+    return style["figures"](names), style["ylabel"], style
 
 
 def value(row, name):
@@ -161,14 +175,14 @@ def value(row, name):
 def along(d, j, name):
     s, rows, measure = j["along"], j["rows"], j["measure"]
     key = s["key"]
-    figs, ylabel = along_figures(measure, s["figures"])
+    figs, ylabel, style = along_style(measure, s["figures"])
     ok = [r for r in rows if r["status"] == "ok"]
     fig, (ax, axr) = plt.subplots(2, 1, figsize=(6.5, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     for f in figs:
         xs = [r["param"] for r in ok]
         ys = [value(r, f) for r in ok]
         line, = ax.plot(xs, ys, "o-", label=f.replace("_min", " (weakest phase; band: up to the strongest)"))
-        if measure == "push_limit":
+        if style.get("band"):
             hi = [value(r, f[:-4] + "_max") for r in ok]
             ax.fill_between(xs, ys, hi, color=line.get_color(), alpha=0.15)
         if f.startswith("monte_carlo@"):
@@ -176,15 +190,15 @@ def along(d, j, name):
             lo = [value(r, "ci_low" + at) for r in ok]
             up = [value(r, "ci_high" + at) for r in ok]
             ax.fill_between(xs, lo, up, color=line.get_color(), alpha=0.2)
-    if measure in ("survival", "recovery"):  # and the fractions on a second axis
+    if style.get("fractions"):  # and the fractions on a second axis
         axf = ax.twinx()
-        for f, style in (("survival_fraction", "s--"), ("recovered_fraction", "^:")):
-            axf.plot([r["param"] for r in ok], [value(r, f) for r in ok], style, color="tab:green", label=f)
+        for f, marker in (("survival_fraction", "s--"), ("recovered_fraction", "^:")):
+            axf.plot([r["param"] for r in ok], [value(r, f) for r in ok], marker, color="tab:green", label=f)
         axf.set_ylim(-0.05, 1.05)
         axf.set_ylabel("fraction of the samples", color="tab:green")
         axf.legend(fontsize=8, loc="lower right")
     finite = [value(r, f) for r in ok for f in figs if value(r, f) > 0]
-    if measure == "mfpt" or (finite and max(finite) > 100 * min(finite)):
+    if style.get("log") or (finite and max(finite) > 100 * min(finite)):
         ax.set_yscale("log")
     failed = [r for r in rows if r["status"] != "ok"]
     if failed:
@@ -209,6 +223,26 @@ def along(d, j, name):
     save(fig, d, name)
 
 
+# Side by side, per measure, a figure of its own instead of the headline figures as bars.
+def compare_push_limits(d, rows, name):
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    styles = ["-", "--", ":", "-."]
+    for ic, r in enumerate(rows):
+        recs = [x for x in r.get("records", []) if x]
+        for idir, dname in enumerate(dict.fromkeys(x["direction"] for x in recs)):
+            rs = sorted((x for x in recs if x["direction"] == dname), key=lambda x: x["phase"])
+            ax.plot([x["phase"] for x in rs], [x["survived"] or 0.0 for x in rs], "o" + styles[ic % 4],
+                    color=f"C{idir}", label=f"{os.path.basename(r['config'])}: {dname}")
+    ax.set_xlabel("phase of the step")
+    ax.set_ylabel("largest push survived [N s]")
+    ax.set_title("push limits side by side")
+    ax.legend(fontsize=7)
+    save(fig, d, name)
+
+
+COMPARE = {"push_limit": compare_push_limits}
+
+
 def compare(d, j, name):
     s, rows, measure = j["compare"], j["rows"], j["measure"]
     def label(r):
@@ -217,20 +251,8 @@ def compare(d, j, name):
             ref += f", {'stable' if r['stable'] else 'unstable'} rho {r['spectral_radius']:.2f}"
         return f"{os.path.basename(r['config'])}\n({ref})"
     labels = [label(r) for r in rows]
-    if measure == "push_limit":
-        fig, ax = plt.subplots(figsize=(6.5, 4))
-        styles = ["-", "--", ":", "-."]
-        for ic, r in enumerate(rows):
-            recs = [x for x in r.get("records", []) if x]
-            for idir, dname in enumerate(dict.fromkeys(x["direction"] for x in recs)):
-                rs = sorted((x for x in recs if x["direction"] == dname), key=lambda x: x["phase"])
-                ax.plot([x["phase"] for x in rs], [x["survived"] or 0.0 for x in rs], "o" + styles[ic % 4],
-                        color=f"C{idir}", label=f"{os.path.basename(r['config'])}: {dname}")
-        ax.set_xlabel("phase of the step")
-        ax.set_ylabel("largest push survived [N s]")
-        ax.set_title("push limits side by side")
-        ax.legend(fontsize=7)
-        save(fig, d, name)
+    if measure in COMPARE:
+        COMPARE[measure](d, rows, name)
         return
     figs = [f for f in s["figures"] if any(isinstance(r.get(f), (int, float)) and not isinstance(r.get(f), bool)
                                            for r in rows)][:6]
@@ -249,10 +271,11 @@ def main():
         sys.exit(__doc__)
     d = sys.argv[1]
     done = []
-    for name, fn in (("push_map", push_map), ("push_limit", push_limit), ("basin", basin), ("mfpt", mfpt)):
+    for name in PLOTS:
         path = os.path.join(d, f"{name}.json")
         if os.path.exists(path):
-            fn(d, load(path))
+            j = load(path)
+            PLOTS[j["measure"]](d, j)
             done.append(name)
     for f in sorted(os.listdir(d)):
         for kind, fn in (("_along.json", along), ("_compare.json", compare)):
