@@ -52,6 +52,7 @@ add_library(stridemap
   src/robustness/disturbance.cpp
   src/robustness/walker.cpp
   src/robustness/measures.cpp
+  src/robustness/measure_options.cpp
   src/robustness/gsn.cpp
   src/robustness/mfpt/mfpt.cpp
   src/robustness/mfpt/mfpt_options.cpp

@@ -12,8 +12,9 @@
 namespace stridemap {
 
 std::vector<KeyGroup> all_key_groups() {
-  return {model_keys(),       control_keys(), scenario_keys(), integrator_keys(), disturbance_keys(),
-          measure_keys(),     gsn_keys(),     mfpt_keys(),     along_keys()};
+  return {model_keys(),      control_keys(),   scenario_keys(), integrator_keys(), disturbance_keys(),
+          shared_measure_keys(), push_limit_keys(), push_map_keys(), recovery_keys(), basin_keys(),
+          gsn_keys(),        mfpt_keys(),      along_keys()};
 }
 
 }  // namespace stridemap

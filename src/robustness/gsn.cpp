@@ -17,12 +17,13 @@ namespace stridemap::robustness_detail {
 MeasureResult run_gsn(const Config& config, const SweepOptions&, const GaitReference* given) {
   const Context c = make_context(config, true, given);
   if (!c.ref.on_cycle) throw ConfigError("robustness.start: the gait sensitivity norm is taken at the limit cycle (cycle)");
-  const std::string kind = config.string("robustness.gsn.disturbance");
+  const GsnOptions o = GsnOptions::from_config(config);
+  const std::string& kind = o.disturbance;
   const bool push = kind == "push";
   if (push && c.spec.model_type == "simplest_walker")
     throw ConfigError("robustness.gsn.disturbance: the simplest walker has no push model; use height");
-  const long K = config.integer("robustness.gsn.steps");
-  const double eps = config.number("robustness.gsn.epsilon"), h = config.number("robustness.gsn.fd_step");
+  const long K = o.steps;
+  const double eps = o.epsilon, h = o.fd_step;
   const long k0 = push ? c.spec.push.step : c.spec.height_step;
 
   auto map = make_return_map(config);
@@ -153,19 +154,3 @@ std::string gsn_text(const MeasureResult& r) {
 }
 
 }  // namespace stridemap::robustness_detail
-
-namespace stridemap {
-
-KeyGroup gsn_keys() {
-  return {
-        string_key("robustness.gsn.disturbance", "push", {"push", "height"},
-            "gait sensitivity norm input: the configured push (direction, phase, step) or a landing height"),
-        integer_key("robustness.gsn.steps", 40, 1, 1e5, "gait sensitivity norm: steps summed after the disturbance"),
-        number_key("robustness.gsn.epsilon", "N s or m", 1e-4, 1e-12, 1.0,
-            "gait sensitivity norm: size of the simulated disturbance that checks the linearisation"),
-        number_key("robustness.gsn.fd_step", "-", 1e-6, 1e-12, 1e-2,
-            "gait sensitivity norm: central-difference step for indicator gradients and the input vector"),
-  };
-}
-
-}  // namespace stridemap

@@ -7,6 +7,7 @@
 #include "stridemap/config/config.hpp"
 #include "stridemap/robustness/disturbance.hpp"
 #include "stridemap/robustness/measure.hpp"
+#include "measure_options.hpp"
 #include "stridemap/robustness/measures.hpp"
 #include "stridemap/robustness/sweep.hpp"
 #include "stridemap/robustness/walker.hpp"
@@ -19,8 +20,9 @@ struct Context {
   Config config;
   DisturbanceSpec spec;   // push phase resolved to a time
   GaitReference ref;
-  long steps = 20;
-  double tolerance = 1e-3;
+  SharedMeasureOptions shared;
+  long steps = 20;         // shared.steps
+  double tolerance = 1e-3;  // robustness.recovery.tolerance
 };
 
 // `given`: the reference found by the caller (a cycle continued along a branch), used as it is

@@ -13,36 +13,6 @@
 
 namespace stridemap {
 
-KeyGroup measure_keys() {
-  return {
-        integer_key("robustness.steps", 20, 1, 1e7,
-            "steps a walk must complete to survive (survival, recovery, push_map, push_limit, basin)"),
-        integer_key("robustness.samples", 1, 1, 1e8, "survival, recovery: number of samples, each with its own random streams"),
-        string_key("robustness.start", "cycle", {"cycle", "initial"},
-            "walks start on the limit cycle found from initial.q, initial.qd, or at that initial state itself"),
-        vector_key("robustness.phases", "-", "[0.1, 0.3, 0.5, 0.7, 0.9]", 0.0, 0.99,
-            "push phases (fractions of the nominal step time) of push_limit and push_map"),
-        string_list_key("robustness.directions", "[forward, backward, left, right]",
-                        {"forward", "backward", "left", "right", "up", "down", "configured"},
-                  "push_limit directions; configured: disturbance.push.direction; planar models: no left, right"),
-        number_key("robustness.push_limit.start", "N s", 1.0, 1e-9, 1e5, "push_limit: first push tried, doubled until a fall"),
-        number_key("robustness.push_limit.max", "N s", 1000.0, 1e-9, 1e6, "push_limit: largest push tried"),
-        number_key("robustness.push_limit.rtol", "-", 0.002, 1e-9, 0.5,
-            "push_limit: bisection ends when (fall - survived) <= rtol * fall"),
-        vector_key("robustness.push_map.magnitudes", "N s", "[0, 5, 10, 15, 20, 25, 30]", 0.0, 1e6,
-            "push_map: push magnitudes (along disturbance.push.direction), one map column each"),
-        number_key("robustness.recovery.tolerance", "-", 1e-3, 1e-14, 10.0,
-            "recovered: the post-impact state stays within this max-norm distance of the cycle's"),
-        string_list_key("robustness.basin.axes", "first two coordinates",
-                        {"q1", "q2", "q3", "qd1", "qd2", "qd3", "q_stance", "q_hip", "qd_stance", "qd_hip", "theta", "phi",
-                   "theta_dot", "phi_dot"},
-                  "basin: the two coordinates (of model.type's) perturbed from the cycle's post-impact state"),
-        vector_key("robustness.basin.range", "rad, rad/s", "[-0.05, 0.05, -0.2, 0.2]", -100, 100,
-            "basin: perturbation ranges lo1, hi1, lo2, hi2 along the two axes"),
-        integer_key("robustness.basin.cells", 21, 1, 10000, "basin: grid points per axis"),
-  };
-}
-
 using namespace robustness_detail;
 
 namespace robustness_detail {
@@ -51,9 +21,10 @@ Context make_context(const Config& config, bool need_cycle, const GaitReference*
   Context c;
   c.config = config;
   c.spec = disturbance_spec(config);
-  c.steps = config.integer("robustness.steps");
-  c.tolerance = config.number("robustness.recovery.tolerance");
-  const bool cycle = need_cycle && config.string("robustness.start") == "cycle";
+  c.shared = SharedMeasureOptions::from_config(config);
+  c.steps = c.shared.steps;
+  c.tolerance = RecoveryOptions::from_config(config).tolerance;
+  const bool cycle = need_cycle && c.shared.start_on_cycle;
   c.ref = given && cycle ? *given : find_gait_reference(config, cycle);
   resolve_push_time(c.spec, c.ref);
   return c;
@@ -185,7 +156,7 @@ TaskFactory walker_tasks(const Config& config, std::function<json(DisturbedWalke
 MeasureResult run_survival(const std::string& measure, const Config& config, const SweepOptions& base,
                            const GaitReference* given) {
   const Context c = make_context(config, true, given);
-  const long samples = config.integer("robustness.samples");
+  const long samples = c.shared.samples;
   const bool recovery = measure == "recovery";
   const SweepResult s = run_sweep(samples,
                                   walker_tasks(config,
@@ -226,11 +197,8 @@ MeasureResult run_survival(const std::string& measure, const Config& config, con
 
 MeasureResult run_push_map(const Config& config, const SweepOptions& base, const GaitReference* given) {
   const Context c = make_context(config, true, given);
-  const std::vector<double> mags = config.has("robustness.push_map.magnitudes")
-                                       ? config.vector("robustness.push_map.magnitudes")
-                                       : std::vector<double>{0, 5, 10, 15, 20, 25, 30};
-  const std::vector<double> phases =
-      config.has("robustness.phases") ? config.vector("robustness.phases") : std::vector<double>{0.1, 0.3, 0.5, 0.7, 0.9};
+  const std::vector<double> mags = PushMapOptions::from_config(config).magnitudes;
+  const std::vector<double>& phases = c.shared.phases;
   if (mags.empty()) throw ConfigError("robustness.push_map.magnitudes: needs at least one magnitude");
   if (phases.empty()) throw ConfigError("robustness.phases: needs at least one phase");
   if (c.spec.model_type == "simplest_walker")
@@ -289,10 +257,10 @@ Eigen::Vector3d named_direction(const std::string& n, const DisturbanceSpec& spe
 
 MeasureResult run_push_limit(const Config& config, const SweepOptions& base, const GaitReference* given) {
   const Context c = make_context(config, true, given);
-  std::vector<std::string> dirs = config.string_list("robustness.directions");
-  if (!config.has("robustness.directions")) dirs = {"forward", "backward", "left", "right"};
+  std::vector<std::string> dirs = c.shared.directions;
+  if (!c.shared.directions_given) dirs = {"forward", "backward", "left", "right"};
   if (c.spec.model_type != "biped3d") {
-    if (!config.has("robustness.directions")) dirs = {"forward", "backward"};
+    if (!c.shared.directions_given) dirs = {"forward", "backward"};
     for (const std::string& d : dirs)
       if (d == "left" || d == "right")
         throw ConfigError("robustness.directions: '" + d + "' is lateral; a planar model has no lateral freedom");
@@ -300,11 +268,10 @@ MeasureResult run_push_limit(const Config& config, const SweepOptions& base, con
   if (c.spec.model_type == "simplest_walker")
     throw ConfigError("model.type: push_limit needs a push model (biped3d or compass_gait)");
   if (dirs.empty()) throw ConfigError("robustness.directions: needs at least one direction");
-  const std::vector<double> phases =
-      config.has("robustness.phases") ? config.vector("robustness.phases") : std::vector<double>{0.1, 0.3, 0.5, 0.7, 0.9};
+  const std::vector<double>& phases = c.shared.phases;
   if (phases.empty()) throw ConfigError("robustness.phases: needs at least one phase");
-  const double start = config.number("robustness.push_limit.start"), max = config.number("robustness.push_limit.max");
-  const double rtol = config.number("robustness.push_limit.rtol");
+  const PushLimitOptions limit = PushLimitOptions::from_config(config);
+  const double start = limit.start, max = limit.max, rtol = limit.rtol;
   if (start > max) throw ConfigError("robustness.push_limit.start: larger than robustness.push_limit.max");
   const long n = static_cast<long>(dirs.size() * phases.size());
   const SweepResult s = run_sweep(
@@ -382,8 +349,9 @@ MeasureResult run_basin(const Config& config, const SweepOptions& base, const Ga
   const Context c = make_context(config, true, given);
   auto walker = make_walker(config);
   const std::vector<std::string> names = walker->coordinate_names();
-  std::vector<std::string> axes = config.string_list("robustness.basin.axes");
-  if (!config.has("robustness.basin.axes")) axes = {names[0], names[1]};
+  const BasinOptions basin = BasinOptions::from_config(config);
+  std::vector<std::string> axes = basin.axes;
+  if (!basin.axes_given) axes = {names[0], names[1]};
   if (axes.size() != 2) throw ConfigError("robustness.basin.axes: expected two coordinate names");
   int ax[2];
   for (int a = 0; a < 2; ++a) {
@@ -398,11 +366,10 @@ MeasureResult run_basin(const Config& config, const SweepOptions& base, const Ga
     }
   }
   if (ax[0] == ax[1]) throw ConfigError("robustness.basin.axes: the two axes must differ");
-  const std::vector<double> range = config.has("robustness.basin.range") ? config.vector("robustness.basin.range")
-                                                                         : std::vector<double>{-0.05, 0.05, -0.2, 0.2};
+  const std::vector<double>& range = basin.range;
   if (range.size() != 4) throw ConfigError("robustness.basin.range: expected 4 values lo1, hi1, lo2, hi2");
   if (range[0] > range[1] || range[2] > range[3]) throw ConfigError("robustness.basin.range: lo must not exceed hi");
-  const long cells = config.integer("robustness.basin.cells");
+  const long cells = basin.cells;
   auto offset = [cells](double lo, double hi, long i) {
     return cells == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * double(i) / double(cells - 1);
   };

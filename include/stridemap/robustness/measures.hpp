@@ -34,8 +34,14 @@
 
 namespace stridemap {
 
-// The robustness.* keys of the measures: the shared and per-measure ones, the gait sensitivity norm's, the first-passage time's.
-KeyGroup measure_keys();
+// The robustness.* keys of the measures, in `stridemap keys` order: the ones the walk-based measures
+// share (steps, samples, start, phases, directions), then each measure's own (declared beside their
+// options' from_config in src/robustness/measure_options.cpp; the first-passage time's in mfpt/).
+KeyGroup shared_measure_keys();
+KeyGroup push_limit_keys();
+KeyGroup push_map_keys();
+KeyGroup recovery_keys();
+KeyGroup basin_keys();
 KeyGroup gsn_keys();
 KeyGroup mfpt_keys();
 
