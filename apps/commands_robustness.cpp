@@ -4,7 +4,7 @@
 // atomically. A terminal shows progress and the time left.
 #include <unistd.h>
 
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
