@@ -37,3 +37,13 @@ if(STRIDEMAP_WITH_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME robustness_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh ${MPIEXEC_EXECUTABLE}
     $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
 endif()
+
+# Random configs within the documented key bounds end in a labelled outcome, never a crash or a hang
+# (issue 16 part 5). Instrumented binaries are too slow for its per-run budget: normal build only.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND AND NOT STRIDEMAP_SANITIZE)
+  add_test(NAME property_random_configs_labelled_outcome
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/property_test.py $<TARGET_FILE:stridemap_cli>
+      ${PROJECT_SOURCE_DIR}/data 60 16 20)
+  set_tests_properties(property_random_configs_labelled_outcome PROPERTIES TIMEOUT 900)
+endif()
