@@ -13,6 +13,22 @@ endif()
 
 option(STRIDEMAP_BUILD_TESTS "Build the test suite" ON)
 option(STRIDEMAP_BUILD_BENCH "Build the benchmarks" ON)
+# Sanitized build (.ci/run-sanitized, clang): e.g. -DSTRIDEMAP_SANITIZE=address,undefined. Applies to
+# everything built here; the Debian libraries (Ceres, glog, SUNDIALS, yaml-cpp) stay uninstrumented.
+set(STRIDEMAP_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
+# libFuzzer targets in tests/fuzz (clang only; usually together with STRIDEMAP_SANITIZE).
+option(STRIDEMAP_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(STRIDEMAP_SANITIZE)
+  # -O1 -g1 keeps the instrumented build of return_map.cpp affordable; no recovery so UBSan fails the test.
+  add_compile_options(-fsanitize=${STRIDEMAP_SANITIZE} -fno-omit-frame-pointer -O1 -g1)
+  add_link_options(-fsanitize=${STRIDEMAP_SANITIZE})
+  if(STRIDEMAP_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+if(STRIDEMAP_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "STRIDEMAP_FUZZ needs clang (libFuzzer)")
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)

@@ -23,7 +23,11 @@ gtest_discover_tests(stridemap_tests DISCOVERY_TIMEOUT 60)
 # The command line as a user meets it (help, JSON keys, bad input, labelled failures).
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR})
-add_test(NAME install_and_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+# Not in a sanitized build: its static library needs the sanitizer runtime at the consumer's link, and
+# packaging is the normal build's to check.
+if(NOT STRIDEMAP_SANITIZE)
+  add_test(NAME install_and_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+endif()
 
 # Robustness under disturbances (its own binary: it can be built and run alone).
 add_executable(stridemap_robustness_tests test_robustness.cpp test_robustness_along.cpp)
@@ -36,6 +40,16 @@ if(STRIDEMAP_WITH_MPI AND MPIEXEC_EXECUTABLE)
   # the same results from 2 MPI ranks as from one process
   add_test(NAME robustness_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh ${MPIEXEC_EXECUTABLE}
     $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
+  if(STRIDEMAP_SANITIZE)
+    # OpenMPI leaks in its own right: MPI_Init + MPI_Finalize alone leak ~120 KB in ~3350 allocations,
+    # mostly from MCA plugins it has unloaded, so no suppression can name them. Memory errors still abort.
+    set_tests_properties(robustness_mpi PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+endif()
+
+# Fuzz targets: only in a clang build with -DSTRIDEMAP_FUZZ=ON (.ci/run-sanitized).
+if(STRIDEMAP_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Random configs within the documented key bounds end in a labelled outcome, never a crash or a hang
