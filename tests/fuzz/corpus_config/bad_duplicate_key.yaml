@@ -1,0 +1,3 @@
+ground:
+  slope: 0.02
+ground.slope: 0.03

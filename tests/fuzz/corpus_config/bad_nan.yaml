@@ -1,0 +1,4 @@
+model:
+  type: compass_gait
+ground:
+  slope: .nan

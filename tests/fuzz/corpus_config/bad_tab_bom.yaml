@@ -1,0 +1,2 @@
+﻿model:
+	type: "\xff"

@@ -1,0 +1,2 @@
+model:
+  type: [compass_gait

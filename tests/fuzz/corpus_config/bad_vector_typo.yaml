@@ -1,0 +1,4 @@
+initial:
+  q: [0.2, abc]
+model:
+  tipe: simplest_walker
