@@ -2,6 +2,8 @@
 #include "stridemap/diagrams/diagrams.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -29,18 +31,22 @@ int count_distinct(std::vector<double> v, double tol) {
 }
 }  // namespace
 
-std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitDiagramOptions& opt,
-                                              const Progress& progress, const std::vector<OrbitDiagramColumn>* done,
-                                              const std::function<void(const OrbitDiagramColumn&)>& on_column) {
+void check_orbit_diagram(const Config& config, const OrbitDiagramOptions& opt) {
   require_numeric_key("--param", opt.key);
   if (opt.n < 1) throw ConfigError("--n: must be at least 1");
   if (opt.record < 1 || opt.transient < 0) throw ConfigError("--record/--transient: must be positive");
-  std::unique_ptr<ReturnMap> map = make_return_map(config);
-  // validate the range against the key's bounds before any work
+  // the range against the key's bounds
   for (double p : {opt.from, opt.to}) {
     Config probe = config;
     probe.set_value(opt.key, p);
   }
+}
+
+std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitDiagramOptions& opt,
+                                              const Progress& progress, const std::vector<OrbitDiagramColumn>* done,
+                                              const std::function<void(const OrbitDiagramColumn&)>& on_column) {
+  check_orbit_diagram(config, opt);
+  std::unique_ptr<ReturnMap> map = make_return_map(config);
   std::vector<OrbitDiagramColumn> out;
   Eigen::VectorXd x = map->initial_state();
   const int steps_per_eval = map->steps_per_evaluation();
@@ -98,15 +104,23 @@ GridAxis parse_grid_axis(const std::string& option, const std::string& text) {
   GridAxis a;
   a.key = parts[0];
   require_numeric_key(option, a.key);
-  try {
-    a.from = std::stod(parts[1]);
-    a.to = std::stod(parts[2]);
-    a.n = std::stoi(parts[3]);
-  } catch (const std::exception&) {
-    throw ConfigError(option + ": FROM, TO must be numbers and N an integer in '" + text + "'");
-  }
-  if (a.n < 1 || a.n > 10000 || !std::isfinite(a.from) || !std::isfinite(a.to))
-    throw ConfigError(option + ": N must be in 1..10000 and FROM, TO finite");
+  // each field parsed completely (0.04xyz or 2.5 for N are refused, not read as 0.04 and 2)
+  auto number = [&](const std::string& field, const char* name) {
+    char* end = nullptr;
+    const double v = std::strtod(field.c_str(), &end);
+    if (field.empty() || *end != '\0' || !std::isfinite(v))
+      throw ConfigError(option + ": " + name + " '" + field + "' is not a finite number in '" + text + "'");
+    return v;
+  };
+  a.from = number(parts[1], "FROM");
+  a.to = number(parts[2], "TO");
+  char* end = nullptr;
+  errno = 0;
+  const long n = std::strtol(parts[3].c_str(), &end, 10);
+  if (parts[3].empty() || *end != '\0' || errno == ERANGE || n < 1 || n > kMaxGridPoints)
+    throw ConfigError(option + ": N '" + parts[3] + "' must be an integer in 1.." + std::to_string(kMaxGridPoints) +
+                      " in '" + text + "'");
+  a.n = static_cast<int>(n);
   return a;
 }
 

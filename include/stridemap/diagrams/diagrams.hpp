@@ -44,6 +44,8 @@ using Progress = std::function<void(int done, int total)>;
 // Resuming: `done` holds columns finished by an earlier, interrupted run of the same sweep (the
 // first done->size() values); they are kept and the sweep goes on from the last one's attractor, so
 // the result equals an uninterrupted run. `on_column` is called as each new column is finished.
+// The checks orbit_diagram makes first (key, counts, range within the key's bounds): ConfigError.
+void check_orbit_diagram(const Config& config, const OrbitDiagramOptions& opt);
 std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitDiagramOptions& opt,
                                               const Progress& progress = {},
                                               const std::vector<OrbitDiagramColumn>* done = nullptr,
@@ -55,7 +57,10 @@ struct GridAxis {
   int n = 10;
   double value(int i) const { return n == 1 ? from : from + (to - from) * i / (n - 1); }
 };
-GridAxis parse_grid_axis(const std::string& option, const std::string& text);  // KEY:FROM:TO:N
+// Most points on one grid axis (N of KEY:FROM:TO:N).
+constexpr int kMaxGridPoints = 10000;
+// KEY:FROM:TO:N, each field parsed completely: FROM, TO finite, N an integer in 1..kMaxGridPoints.
+GridAxis parse_grid_axis(const std::string& option, const std::string& text);
 
 struct StabilityCell {
   double x = 0.0, y = 0.0;
