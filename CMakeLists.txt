@@ -76,7 +76,7 @@ target_link_libraries(stridemap PUBLIC Eigen3::Eigen SUNDIALS::cvodes_shared SUN
   PRIVATE yaml-cpp)
 target_compile_options(stridemap PRIVATE -Wall -Wextra)
 
-add_executable(stridemap_cli apps/stridemap.cpp apps/commands_model.cpp apps/commands_simulate.cpp apps/commands_analyze.cpp apps/commands_design.cpp apps/commands_robustness.cpp apps/commands_diagrams.cpp apps/commands_continue.cpp apps/commands_keys.cpp)
+add_executable(stridemap_cli apps/stridemap.cpp apps/commands_model.cpp apps/commands_simulate.cpp apps/commands_analyze.cpp apps/commands_design.cpp apps/commands_robustness.cpp apps/commands_diagrams.cpp apps/commands_continue.cpp apps/commands_keys.cpp apps/cli_output.cpp)
 set_target_properties(stridemap_cli PROPERTIES OUTPUT_NAME stridemap)
 target_link_libraries(stridemap_cli PRIVATE stridemap nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(stridemap_cli PRIVATE -Wall -Wextra)

@@ -1,6 +1,6 @@
 // Shared pieces of the stridemap command line: loading a config with --set overrides, JSON
-// conversion of Eigen values, and output files written atomically (temp file + rename) only after
-// all input has been validated.
+// conversion of Eigen values, checks of numeric option values, and output folders checked and locked
+// before any computation with files written atomically (mkstemp + fsync + rename; apps/cli_output.cpp).
 #pragma once
 
 #include <Eigen/Dense>
@@ -28,12 +28,33 @@ Config load_config(const CommonOptions& o);
 
 json to_json(const Eigen::MatrixXd& m);  // row-major nested lists
 json vec_json(const Eigen::VectorXd& v);
-std::vector<double> parse_vector(const std::string& option, const std::string& text, size_t n);
+// Comma-separated finite numbers, n of them, each in [lo, hi] (ConfigError naming `option`).
+std::vector<double> parse_vector(const std::string& option, const std::string& text, size_t n, double lo = -1e300,
+                                 double hi = 1e300);
 
-// Writes `content` to `path` atomically.
+// Numeric option values: parsed completely, finite and in bounds, or ConfigError naming the option.
+double parse_number(const std::string& option, const std::string& text, double lo, double hi);
+long parse_integer(const std::string& option, const std::string& text, long lo, long hi);
+// A CLI11 check of a double option: finite (no nan/inf) and in [lo, hi].
+CLI::Validator finite_in(double lo, double hi);
+// Largest --threads accepted (0 means all cores); each command caps it at its work items.
+constexpr int kMaxThreads = 1024;
+
+// An input file (a config) that no output may replace; load_config registers each config it reads.
+void register_input(const std::string& path);
+// Creates DIR (and parents) and checks it is writable; with `lock`, holds DIR/.stridemap.lock (flock)
+// until exit so a second run into DIR is refused. Call after the input checks, before computing.
+void prepare_output(const std::string& dir, bool lock = true);
+// Removes the folders prepare_output created (while empty but for the lock): a run refused by an input
+// check made later (main, on ConfigError) writes nothing.
+void discard_output();
+// A single output file (--markdown): not an input config, not a directory, its folder writable.
+void check_output_file(const std::string& option, const std::string& path);
+// Writes `content` to `path` atomically: mkstemp in its folder, fsync, rename; never onto an input.
 void write_file_atomic(const std::string& path, const std::string& content);
-// Runs analysis/SCRIPT DIR with Debian's python3 (matplotlib); a failure is reported, not fatal.
-void plot_with_script(const std::string& script, const std::string& dir);
+// Runs analysis/SCRIPT DIR with a python3 that imports matplotlib, by argument vector (no shell);
+// with `json_stdout` the script's stdout goes to stderr. A failure is reported, not fatal.
+void plot_with_script(const std::string& script, const std::string& dir, bool json_stdout = false);
 // Creates the directory (and parents) if needed.
 void ensure_directory(const std::string& dir);
 

@@ -8,6 +8,7 @@ namespace stridemap::cli {
 
 int run_analyze(const CommonOptions& o, const std::string& markdown_path, const ShootingChoice& shooting) {
   const Config c = load_config(o);
+  if (!markdown_path.empty()) check_output_file("--markdown", markdown_path);  // before the analysis, not after
   std::unique_ptr<ReturnMap> map = make_return_map(c);
   AnalyzeOptions opt;
   if (!shooting.method.empty()) opt.fixed_point.method = shooting.method;

@@ -240,7 +240,7 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
       throw ConfigError("--param " + key + ": does not affect the " + map->model_type() +
                         " model (the return map does not change with it)");
   }
-  if (!out.dir.empty()) ensure_directory(out.dir);
+  prepare_output(out.dir);
 
   // ---- continue, with progress on a terminal and checkpoints
   const bool progress = isatty(STDERR_FILENO) != 0;
@@ -361,18 +361,20 @@ void add_continue_command(CLI::App& app, int& exit_code) {
   auto* sub = app.add_subcommand("continue", "branch of limit cycles in one numeric key, bifurcations located");
   add_common(sub, a->common);
   sub->add_option("--param", a->key, "numeric config key to continue in (ground.slope, ...)")->required();
-  sub->add_option("--from", a->from, "starting value (default: the config's value)");
-  sub->add_option("--to", a->to, "target value: the branch stops exactly there")->required();
-  sub->add_option("--max-points", a->max_points, "largest number of points on a branch (default 200)");
+  sub->add_option("--from", a->from, "starting value (default: the config's value)")->check(finite_in(-1e300, 1e300));
+  sub->add_option("--to", a->to, "target value: the branch stops exactly there")->required()->check(finite_in(-1e300, 1e300));
+  sub->add_option("--max-points", a->max_points, "largest number of points on a branch (default 200)")
+      ->check(CLI::Range(1L, 100000L));
   sub->add_option("--out", a->out, "directory for branch.csv, branch.json, bifurcations.json (resumable)");
   sub->add_option("--step", a->step,
-                  "first arclength step, the range |to - from| counting 1 (default 0.01; adapts in [1e-6, 10] x)");
+                  "first arclength step, the range |to - from| counting 1 (default 0.01; adapts in [1e-6, 10] x)")
+      ->check(finite_in(1e-12, 1.0));
   sub->add_flag("--switch-pd", a->switch_pd, "at the first period doubling, also continue the period-2 branch");
   sub->add_flag("--plot", a->plot, "also draw DIR/branch.png/.svg and multipliers.png/.svg (analysis/plot_branch.py)");
   sub->callback([a, &exit_code] {
     if (a->plot && a->out.empty()) throw ConfigError("--plot: needs --out DIR");
     exit_code = run_continue(a->common, a->key, a->from, a->to, a->max_points, a->out, a->step, a->switch_pd);
-    if (exit_code == 0 && a->plot) plot_with_script("plot_branch.py", a->out);
+    if (exit_code == 0 && a->plot) plot_with_script("plot_branch.py", a->out, a->common.json);
   });
 }
 

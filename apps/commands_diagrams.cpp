@@ -27,8 +27,6 @@ Progress terminal_progress(const char* what) {
   };
 }
 
-void plot(const std::string& script, const std::string& dir) { plot_with_script(script, dir); }
-
 // Resumable long runs: finished columns/rows go to the journal DIR/.journal-NAME.jsonl
 // (parallel/journal.hpp: index, checksum and JSON per line, in order) as they are computed; a run
 // started again with the same command reads the valid leading ones back and goes on. The journal is
@@ -111,15 +109,12 @@ StabilityCell cell_from_json(const json& cj) {
 }
 }  // namespace
 
-void plot_with_script(const std::string& script, const std::string& dir) {
-  const std::string cmd = "/usr/bin/python3 " + std::string(STRIDEMAP_ANALYSIS_DIR) + "/" + script + " '" + dir + "'";
-  if (std::system(cmd.c_str()) != 0) std::cerr << "stridemap: plotting failed: " << cmd << "\n";
-}
-
 int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, const std::string& out_dir,
                       bool want_plot) {
   const Config c = load_config(o);
   if (want_plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
+  check_orbit_diagram(c, opt);
+  prepare_output(out_dir);  // created, writable and ours before the journal is read or any column computed
   std::ostringstream args;
   args.precision(17);
   args << opt.key << " " << opt.from << " " << opt.to << " " << opt.n << " " << opt.transient << " " << opt.record
@@ -151,7 +146,7 @@ int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, co
     write_file_atomic(out_dir + "/orbit.csv", csv.str());
     write_file_atomic(out_dir + "/orbit.json", report.dump(2) + "\n");
     journal.finish();
-    if (want_plot) plot("plot_orbit_diagram.py", out_dir);
+    if (want_plot) plot_with_script("plot_orbit_diagram.py", out_dir, o.json);
   }
   if (o.json) {
     std::cout << report.dump(2) << "\n";
@@ -172,6 +167,8 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
                       const std::string& out_dir, bool want_plot, bool boundaries) {
   const Config c = load_config(o);
   const GridAxis ax = parse_grid_axis("--x", xs), ay = parse_grid_axis("--y", ys);
+  // one key on both axes would set it twice per cell, y overriding x
+  if (ax.key == ay.key) throw ConfigError("--y: " + ay.key + " is also the key of --x; the axes need two keys");
   if (want_plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
   if (boundaries) {  // the curves continue in the x key: checked before the grid is computed
     try {
@@ -181,7 +178,9 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
     }
     if (ax.n < 2 || ax.from == ax.to) throw ConfigError("--boundaries: --x needs FROM != TO and N >= 2");
   }
-  if (threads <= 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min(threads, std::max(ax.n, ay.n));  // the map parallelises over columns, the boundaries over rows
+  prepare_output(out_dir);
   std::ostringstream args;
   args.precision(17);
   for (const GridAxis* a : {&ax, &ay}) args << a->key << " " << a->from << " " << a->to << " " << a->n << " ";
@@ -224,7 +223,7 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
       std::remove((out_dir + "/boundaries.csv").c_str());
     }
     journal.finish();
-    if (want_plot) plot("plot_stability_map.py", out_dir);
+    if (want_plot) plot_with_script("plot_stability_map.py", out_dir, o.json);
   }
   if (o.json) {
     if (boundaries) report["boundaries"] = bifurcation_curves_to_json(curves);
@@ -263,11 +262,13 @@ void add_diagram_commands(CLI::App& app, int& exit_code) {
   auto* orbit = app.add_subcommand("orbit-diagram", "brute-force orbit diagram: per-step values past transients");
   add_common(orbit, o->common);
   orbit->add_option("--param", o->od.key, "numeric config key to sweep")->required();
-  orbit->add_option("--from", o->od.from, "first value")->required();
-  orbit->add_option("--to", o->od.to, "last value")->required();
-  orbit->add_option("--n", o->od.n, "number of values (default 50)");
-  orbit->add_option("--transient", o->od.transient, "map evaluations discarded per value (default 400)");
-  orbit->add_option("--record", o->od.record, "map evaluations recorded per value (default 64)");
+  orbit->add_option("--from", o->od.from, "first value")->required()->check(finite_in(-1e300, 1e300));
+  orbit->add_option("--to", o->od.to, "last value")->required()->check(finite_in(-1e300, 1e300));
+  orbit->add_option("--n", o->od.n, "number of values (default 50)")->check(CLI::Range(1, kMaxGridPoints));
+  orbit->add_option("--transient", o->od.transient, "map evaluations discarded per value (default 400)")
+      ->check(CLI::Range(0, 1000000));
+  orbit->add_option("--record", o->od.record, "map evaluations recorded per value (default 64)")
+      ->check(CLI::Range(1, 100000));
   orbit->add_option("--out", o->out, "output directory for orbit.csv, orbit.json");
   orbit->add_flag("--plot", o->plot, "also draw DIR/orbit_diagram.png/.svg (analysis/plot_orbit_diagram.py)");
   orbit->callback([o, &exit_code] { exit_code = run_orbit_diagram(o->common, o->od, o->out, o->plot); });
@@ -283,7 +284,8 @@ void add_diagram_commands(CLI::App& app, int& exit_code) {
   add_common(smap, m->common);
   smap->add_option("--x", m->x, "KEY:FROM:TO:N")->required();
   smap->add_option("--y", m->y, "KEY:FROM:TO:N")->required();
-  smap->add_option("--threads", m->threads, "worker threads (default: all cores); results do not depend on it");
+  smap->add_option("--threads", m->threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(0, kMaxThreads));
   smap->add_option("--out", m->out, "output directory for stability_map.csv, stability_map.json");
   smap->add_flag("--plot", m->plot, "also draw DIR/stability_map.png/.svg (analysis/plot_stability_map.py)");
   smap->add_flag("--boundaries", m->boundaries,

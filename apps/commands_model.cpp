@@ -20,6 +20,7 @@ void add_common(CLI::App* sub, CommonOptions& o) {
 
 Config load_config(const CommonOptions& o) {
   Config c = Config::from_file(o.config_path);
+  register_input(o.config_path);
   for (const std::string& s : o.sets) c.set(s);
   return c;
 }
@@ -40,8 +41,9 @@ json vec_json(const Eigen::VectorXd& v) {
   return a;
 }
 
-std::vector<double> parse_vector(const std::string& option, const std::string& text, size_t n) {
+std::vector<double> parse_vector(const std::string& option, const std::string& text, size_t n, double lo, double hi) {
   std::vector<double> v;
+  if (!text.empty() && text.back() == ',') throw ConfigError(option + ": '" + text + "' ends with a comma");
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
@@ -54,6 +56,11 @@ std::vector<double> parse_vector(const std::string& option, const std::string& t
     } catch (const std::exception&) {
       throw ConfigError(option + ": '" + item + "' is not a finite number");
     }
+    if (v.back() < lo || v.back() > hi) {
+      std::ostringstream m;
+      m << option << ": " << item << " is outside [" << lo << ", " << hi << "]";
+      throw ConfigError(m.str());
+    }
   }
   if (v.size() != n)
     throw ConfigError(option + ": expected " + std::to_string(n) + " comma-separated values, got " +
@@ -61,33 +68,16 @@ std::vector<double> parse_vector(const std::string& option, const std::string& t
   return v;
 }
 
-void ensure_directory(const std::string& dir) {
-  std::string partial;
-  std::stringstream ss(dir);
-  std::string part;
-  if (!dir.empty() && dir[0] == '/') partial = "/";
-  while (std::getline(ss, part, '/')) {
-    if (part.empty()) continue;
-    partial += part + "/";
-    if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST)
-      throw std::runtime_error("cannot create directory '" + partial + "'");
-  }
-}
-
-void write_file_atomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-    out << content;
-    if (!out) throw std::runtime_error("error writing '" + tmp + "'");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename to '" + path + "'");
-}
-
 namespace {
 
 int side_of(const std::string& s) { return s == "left" ? -1 : 1; }
+
+// --q/--qd within the bounds of initial.q/initial.qd: a state the config could not hold is refused
+// (1e308 gave null matrices with exit 0).
+std::vector<double> state_values(const std::string& option, const std::string& key, const std::string& text, size_t n) {
+  const ParamSpec* spec = find_parameter(key);
+  return parse_vector(option, text, n, spec ? spec->min : -1e300, spec ? spec->max : 1e300);
+}
 
 void print(const json& j, bool as_json) {
   if (as_json) {
@@ -104,7 +94,7 @@ int run_model(const CommonOptions& o, const std::string& qs, const std::string& 
   json j;
   j["model"] = sc.model_type;
   if (const auto* b = std::get_if<Biped3dSystem>(&sc.system)) {
-    const auto qv = parse_vector("--q", qs, 3), qdv = parse_vector("--qd", qds, 3);
+    const auto qv = state_values("--q", "initial.q", qs, 3), qdv = state_values("--qd", "initial.qd", qds, 3);
     const Eigen::Vector3d q(qv[0], qv[1], qv[2]), qd(qdv[0], qdv[1], qdv[2]);
     const int s = side_of(side_s);
     const Biped3d& m = b->model();
@@ -122,7 +112,7 @@ int run_model(const CommonOptions& o, const std::string& qs, const std::string& 
     j["angular_momentum_about_stance_foot"] = vec_json(m.angular_momentum(q, qd, s, Eigen::Vector3d::Zero()));
     j["eq8_constants"] = {{"alpha", m.alpha()}, {"beta", m.beta()}, {"gamma", m.gamma()}};
   } else if (const auto* c = std::get_if<CompassGaitSystem>(&sc.system)) {
-    const auto qv = parse_vector("--q", qs, 2), qdv = parse_vector("--qd", qds, 2);
+    const auto qv = state_values("--q", "initial.q", qs, 2), qdv = state_values("--qd", "initial.qd", qds, 2);
     const Eigen::Vector2d q(qv[0], qv[1]), qd(qdv[0], qdv[1]);
     const CompassGait& m = c->model();
     j["M"] = to_json(m.mass_matrix(q));
@@ -136,7 +126,7 @@ int run_model(const CommonOptions& o, const std::string& qs, const std::string& 
     j["angular_momentum_about_stance_foot"] = m.angular_momentum(q, qd, Eigen::Vector2d::Zero());
   } else {
     const auto& w = std::get<SimplestWalkerSystem>(sc.system).model();
-    const auto qv = parse_vector("--q", qs, 2), qdv = parse_vector("--qd", qds, 2);
+    const auto qv = state_values("--q", "initial.q", qs, 2), qdv = state_values("--qd", "initial.qd", qds, 2);
     const Eigen::Vector2d q(qv[0], qv[1]), qd(qdv[0], qdv[1]);
     // The m/M -> 0 limit has no mass matrix: the equations are given directly as accelerations.
     j["M"] = nullptr;
@@ -161,7 +151,7 @@ int run_impact(const CommonOptions& o, const std::string& qs, const std::string&
   j["model"] = sc.model_type;
   j["direction"] = inverse ? "inverse (post-impact -> pre-impact)" : "forward (pre-impact -> post-impact)";
   if (const auto* b = std::get_if<Biped3dSystem>(&sc.system)) {
-    const auto qv = parse_vector("--q", qs, 3), qdv = parse_vector("--qd", qds, 3);
+    const auto qv = state_values("--q", "initial.q", qs, 3), qdv = state_values("--qd", "initial.qd", qds, 3);
     Eigen::Vector3d q(qv[0], qv[1], qv[2]), qd(qdv[0], qdv[1], qdv[2]);
     int s = side_of(side_s);
     const Biped3d& m = b->model();
@@ -197,7 +187,7 @@ int run_impact(const CommonOptions& o, const std::string& qs, const std::string&
     j["valid"] = out.valid;
     if (!out.valid) j["invalid_reason"] = out.invalid_reason;
   } else if (const auto* c = std::get_if<CompassGaitSystem>(&sc.system)) {
-    const auto qv = parse_vector("--q", qs, 2), qdv = parse_vector("--qd", qds, 2);
+    const auto qv = state_values("--q", "initial.q", qs, 2), qdv = state_values("--qd", "initial.qd", qds, 2);
     Eigen::Vector2d q(qv[0], qv[1]), qd(qdv[0], qdv[1]);
     const CompassGait& m = c->model();
     if (inverse) {
@@ -227,7 +217,7 @@ int run_impact(const CommonOptions& o, const std::string& qs, const std::string&
     if (!out.valid) j["invalid_reason"] = out.invalid_reason;
   } else {
     const auto& w = std::get<SimplestWalkerSystem>(sc.system);
-    const auto qv = parse_vector("--q", qs, 2), qdv = parse_vector("--qd", qds, 2);
+    const auto qv = state_values("--q", "initial.q", qs, 2), qdv = state_values("--qd", "initial.qd", qds, 2);
     SimplestWalkerSystem::State x;
     x << qv[0], qv[1], qdv[0], qdv[1];
     if (inverse) {

@@ -242,6 +242,8 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
       configs.emplace_back(path, load_config(other));  // the same --set overrides
     }
   }
+  // the folder created, writable and locked before any sample (rank 0 alone writes, so alone locks)
+  prepare_output(out_dir, mpi.rank == 0);
   SweepOptions sweep;
   sweep.threads = threads;
   sweep.rank = mpi.rank;
@@ -313,7 +315,7 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
       std::printf("\n");
     }
   }
-  if (plot && complete) plot_with_script("plot_robustness.py", out_dir);
+  if (plot && complete) plot_with_script("plot_robustness.py", out_dir, o.json);
   return complete ? 0 : 1;
 }
 
@@ -334,7 +336,7 @@ void add_robustness_command(CLI::App& app, int& exit_code) {
   sub->add_option("--measure", a->measure, choices)->required()->check(CLI::IsMember(measure_names()));
   sub->add_option("--out", a->out, "directory for MEASURE.csv, MEASURE.json and the resumable journals");
   sub->add_option("--threads", a->threads, "worker threads (default: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, kMaxThreads));
   sub->add_option("--along", a->along,
                   "KEY=FROM:TO:COUNT: the measure at COUNT values of KEY, on the limit cycle continued along its "
                   "branch (sets robustness.along.*); writes MEASURE_along.csv/json");

@@ -94,6 +94,7 @@ int run_simulate(const CommonOptions& o, long steps_opt, const std::string& out_
   const long steps = steps_opt > 0 ? steps_opt : sc.steps;
   if (steps_opt == 0) throw ConfigError("--steps: must be at least 1");
   const std::unique_ptr<SampleDisturbances> disturbances = step_disturbances(config);
+  prepare_output(out_dir);  // an unwritable folder found before the walk, not after it
   std::vector<StepDisturbance> applied;
   std::function<const StepDisturbance*(long)> disturb;
   if (disturbances)
@@ -211,7 +212,8 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<Args>();
   auto* sub = app.add_subcommand("simulate", "simulate steps of a walking model; writes trajectory and step CSVs");
   add_common(sub, a->common);
-  sub->add_option("--steps", a->steps, "number of steps (default: simulate.steps)");
+  // the bounds of simulate.steps; -1 (not given) means the config's count
+  sub->add_option("--steps", a->steps, "number of steps (default: simulate.steps)")->check(CLI::Range(1L, 10000000L));
   sub->add_option("--out", a->out_dir, "output directory for trajectory.csv, steps.csv, summary.json");
   sub->callback([a, &exit_code] { exit_code = run_simulate(a->common, a->steps, a->out_dir); });
 }

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const ConfigError& e) {
+    discard_output();
     std::cerr << "stridemap: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -1,0 +1,278 @@
+// Output folders and files of the command line, and the checks of its numeric values: --out is
+// created, checked and locked before any computation; files are written through a mkstemp file in
+// the target folder (fsync, rename), never onto an input config; plot scripts run without a shell.
+// Every failure here is bad input (ConfigError, exit 2) naming the option or folder and the OS reason.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <sstream>
+#include <utility>
+
+#include "cli_common.hpp"
+
+extern char** environ;
+
+namespace stridemap::cli {
+
+namespace {
+
+std::string os_reason() { return std::strerror(errno); }
+
+std::string parent_of(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+// The inputs (configs read by load_config) as device and inode: an output never replaces one, whatever
+// path (relative, symlink, hard link) names it.
+std::vector<std::pair<dev_t, ino_t>>& inputs() {
+  static std::vector<std::pair<dev_t, ino_t>> v;
+  return v;
+}
+
+void refuse_input(const std::string& what, const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return;
+  for (const auto& [dev, ino] : inputs())
+    if (st.st_dev == dev && st.st_ino == ino)
+      throw ConfigError(what + ": '" + path + "' is an input config; it is never overwritten");
+}
+
+// The folder's lock files stay open (and locked) until the process exits.
+std::vector<int>& held_locks() {
+  static std::vector<int> v;
+  return v;
+}
+
+// What prepare_output created, so that a run refused by a later input check leaves no trace (discard_output).
+struct Created {
+  std::vector<std::string> dirs;  // outermost first
+  std::string lock;               // the lock file, when its folder is one of `dirs`
+};
+Created& created() {
+  static Created c;
+  return c;
+}
+
+mode_t file_mode() {  // what an ofstream would have created: 0666 less the umask
+  static const mode_t mode = [] {
+    const mode_t mask = umask(022);
+    umask(mask);
+    return 0666 & ~mask;
+  }();
+  return mode;
+}
+
+}  // namespace
+
+CLI::Validator finite_in(double lo, double hi) {
+  std::ostringstream desc;
+  desc << "FINITE in [" << lo << ", " << hi << "]";
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double x = 0.0;
+        if (!CLI::detail::lexical_cast(text, x) || !std::isfinite(x)) return "'" + text + "' is not a finite number";
+        if (x < lo || x > hi) {
+          std::ostringstream m;
+          m << "'" << text << "' is outside [" << lo << ", " << hi << "]";
+          return m.str();
+        }
+        return {};
+      },
+      desc.str());
+}
+
+double parse_number(const std::string& option, const std::string& text, double lo, double hi) {
+  const char* s = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(s, &end);
+  while (end && *end && std::isspace(static_cast<unsigned char>(*end))) ++end;
+  if (text.empty() || end == s || *end != '\0' || !std::isfinite(x))
+    throw ConfigError(option + ": '" + text + "' is not a finite number");
+  if (x < lo || x > hi) {
+    std::ostringstream m;
+    m << option << ": " << text << " is outside [" << lo << ", " << hi << "]";
+    throw ConfigError(m.str());
+  }
+  return x;
+}
+
+long parse_integer(const std::string& option, const std::string& text, long lo, long hi) {
+  const char* s = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const long x = std::strtol(s, &end, 10);
+  if (text.empty() || end == s || *end != '\0' || errno == ERANGE)
+    throw ConfigError(option + ": '" + text + "' is not an integer");
+  if (x < lo || x > hi)
+    throw ConfigError(option + ": " + text + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
+  return x;
+}
+
+void register_input(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) == 0) inputs().emplace_back(st.st_dev, st.st_ino);
+}
+
+void ensure_directory(const std::string& dir) {
+  std::string partial;
+  std::stringstream ss(dir);
+  std::string part;
+  if (!dir.empty() && dir[0] == '/') partial = "/";
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    partial += part + "/";
+    if (mkdir(partial.c_str(), 0755) == 0)
+      created().dirs.push_back(partial);
+    else if (errno != EEXIST)
+      throw ConfigError("cannot create directory '" + partial + "': " + os_reason());
+  }
+  struct stat st {};
+  if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw ConfigError("'" + dir + "' is not a directory");
+}
+
+void prepare_output(const std::string& dir, bool lock) {
+  if (dir.empty()) return;
+  try {
+    ensure_directory(dir);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("--out ") + dir + ": " + e.what());
+  }
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    throw ConfigError("--out " + dir + ": cannot write there: " + os_reason());
+  if (!lock) return;
+  // A second run into the same folder would interleave journals and outputs: refused while one runs.
+  const std::string path = dir + "/.stridemap.lock";
+  const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw ConfigError("--out " + dir + ": cannot create its lock file " + path + ": " + os_reason());
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const bool busy = errno == EWOULDBLOCK;
+    const std::string reason = os_reason();
+    close(fd);
+    if (busy) throw ConfigError("--out " + dir + ": another stridemap run is writing " + dir + "; wait for it or use another folder");
+    throw ConfigError("--out " + dir + ": cannot lock " + path + ": " + reason);
+  }
+  held_locks().push_back(fd);
+  if (!created().dirs.empty()) created().lock = path;
+}
+
+void discard_output() {
+  Created& c = created();
+  if (!c.lock.empty()) unlink(c.lock.c_str());
+  // rmdir removes only empty folders: anything written meanwhile stays
+  for (auto d = c.dirs.rbegin(); d != c.dirs.rend(); ++d) rmdir(d->c_str());
+  c = {};
+}
+
+void check_output_file(const std::string& option, const std::string& path) {
+  refuse_input(option, path);
+  struct stat st {};
+  if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw ConfigError(option + ": '" + path + "' is a directory");
+  const std::string dir = parent_of(path);
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    throw ConfigError(option + ": cannot write into '" + dir + "': " + os_reason());
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  refuse_input("output", path);
+  // mkstemp opens O_CREAT|O_EXCL under a fresh name: nothing planted at a known temporary path is followed.
+  std::string tmpl = parent_of(path) + "/.stridemap-XXXXXX";
+  const int fd = mkstemp(tmpl.data());
+  if (fd < 0) throw ConfigError("cannot create a temporary file in '" + parent_of(path) + "': " + os_reason());
+  auto fail = [&](const std::string& what) {
+    const std::string reason = os_reason();
+    close(fd);
+    unlink(tmpl.c_str());
+    throw ConfigError(what + " '" + path + "': " + reason);
+  };
+  fchmod(fd, file_mode());
+  for (size_t done = 0; done < content.size();) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("cannot write");
+    done += static_cast<size_t>(n);
+  }
+  if (fsync(fd) != 0) fail("cannot sync");
+  if (close(fd) != 0) {
+    unlink(tmpl.c_str());
+    throw ConfigError("cannot write '" + path + "': " + os_reason());
+  }
+  if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const std::string reason = os_reason();
+    unlink(tmpl.c_str());
+    throw ConfigError("cannot write '" + path + "': " + reason);
+  }
+  const int dfd = open(parent_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {  // the rename itself durable
+    fsync(dfd);
+    close(dfd);
+  }
+}
+
+namespace {
+
+// Runs argv (no shell); the child's stdout goes to our stderr when `stdout_to_stderr`. Returns the exit status or -1.
+int spawn_wait(const std::vector<std::string>& args, bool stdout_to_stderr, bool quiet = false) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  } else if (stdout_to_stderr) {
+    posix_spawn_file_actions_adddup2(&fa, STDERR_FILENO, STDOUT_FILENO);
+  }
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A python3 that imports matplotlib: Debian's first, then each python3 on PATH (found without a shell).
+std::string find_python() {
+  std::vector<std::string> candidates = {"/usr/bin/python3"};
+  if (const char* path = std::getenv("PATH")) {
+    std::stringstream ss(path);
+    for (std::string d; std::getline(ss, d, ':');)
+      if (!d.empty() && d[0] == '/') candidates.push_back(d + "/python3");
+  }
+  for (const std::string& p : candidates)
+    if (access(p.c_str(), X_OK) == 0 && spawn_wait({p, "-c", "import matplotlib"}, false, true) == 0) return p;
+  return {};
+}
+
+}  // namespace
+
+void plot_with_script(const std::string& script, const std::string& dir, bool json_stdout) {
+  const std::string python = find_python();
+  const std::string path = std::string(STRIDEMAP_ANALYSIS_DIR) + "/" + script;
+  if (python.empty()) {
+    std::cerr << "stridemap: plotting failed: no python3 with matplotlib (/usr/bin/python3 or on PATH) for " << path
+              << "\n";
+    return;
+  }
+  // With --json, stdout is one JSON document: the script's chatter goes to stderr.
+  if (spawn_wait({python, path, dir}, json_stdout) != 0)
+    std::cerr << "stridemap: plotting failed: " << python << " " << path << " " << dir << "\n";
+}
+
+}  // namespace stridemap::cli
