@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "stridemap/control/energy_feedback.hpp"
 #include "stridemap/model/biped3d.hpp"
 
 using namespace stridemap;
@@ -362,6 +363,61 @@ TEST(Biped3d, GeneralisedMomentaAreAngularMomenta) {
       const Eigen::Vector3d P0(0.3, -0.2, 0.1);
       const Eigen::Vector3d Pc = p.total_mass() * model.com_velocity(s.q, s.qd, c.sigma);
       EXPECT_LE((model.angular_momentum(s.q, s.qd, c.sigma, P0) - (L - P0.cross(Pc))).norm(), scale);
+    }
+  }
+}
+
+TEST(EnergyFeedback, RegularisedReciprocalIsExactAwayFromZeroSmoothAndBounded) {
+  const double eps = 0.01, c = 3 * eps;
+  // exactly 1/den (bit for bit) once |den| >= 3 eps, so a gait that stays there does not see eps
+  for (double d : {c, -c, 1.5 * c, -3.0, 0.2, 1e3}) EXPECT_EQ(regularised_reciprocal(d, eps), 1.0 / d) << d;
+  // bounded near the crossing, odd, zero at it
+  EXPECT_EQ(regularised_reciprocal(0.0, eps), 0.0);
+  double peak = 0.0;
+  for (int i = -3000; i <= 3000; ++i) {
+    const double d = c * i / 3000.0;
+    EXPECT_EQ(regularised_reciprocal(-d, eps), -regularised_reciprocal(d, eps));
+    peak = std::max(peak, std::abs(regularised_reciprocal(d, eps)));
+  }
+  EXPECT_LT(peak, 0.6 / eps);
+  EXPECT_GT(peak, 1.0 / c);  // the cap is not reached at the blend's edge only
+  // C^2 at the switch |den| = 3 eps: first derivatives (AD) and second derivatives (central
+  // differences of the AD first derivative, one-sided) agree across it
+  auto d1 = [&](double d) { return regularised_reciprocal(J1(d, 0), eps).v[0]; };
+  const double h = 1e-6 * c;
+  for (double s : {1.0, -1.0}) {
+    const double x = s * c;
+    EXPECT_NEAR(d1(x - h * s), d1(x + h * s), 1e-8 * std::abs(d1(x)));
+    const double inside = (d1(x - h * s) - d1(x - 3 * h * s)) / (2 * h * s);
+    const double outside = (d1(x + 3 * h * s) - d1(x + h * s)) / (2 * h * s);
+    EXPECT_NEAR(inside, outside, 1e-3 * std::abs(outside)) << s;
+  }
+}
+
+TEST(EnergyFeedback, TorqueIsCappedAtADenominatorCrossing) {
+  // the energy error is kept fixed while qd3 sweeps den = mu qd2 + qd3 through zero: the regularised
+  // torque stays below 0.6 |num| / eps and vanishes at den = 0, while |num / den| would be unbounded
+  const Biped3d model = table1(0.0);
+  EnergyFeedbackParams ef;
+  ef.E0 = 50.0;  // far from the state's energy: num != 0
+  const Eigen::Vector3d q(0.0, -0.19, 0.38);
+  for (double den : {-2 * ef.eps, -1e-4, 0.0, 1e-7, 1e-3, 2.9 * ef.eps}) {
+    const double qd2 = 0.8;
+    Eigen::Vector3d qd(0.0, qd2, den - ef.mu * qd2);
+    double den_out = 0.0;
+    const Eigen::Vector3d tau = energy_feedback_torque(model, ef, q, qd, &den_out);
+    EXPECT_NEAR(den_out, den, 1e-15);
+    // num from a far-away denominator, where the torque is exactly num/den; num depends on qd3 only
+    // through E and rdot_Cx, so recompute it at this qd from the torque with eps -> tiny
+    EnergyFeedbackParams exact = ef;
+    exact.eps = 1e-300;
+    const double num = den == 0.0 ? 0.0 : energy_feedback_torque(model, exact, q, qd)[2] * den;
+    if (den == 0.0) {
+      EXPECT_EQ(tau[2], 0.0);
+    } else {
+      EXPECT_GT(std::abs(num), 1.0);
+      EXPECT_LE(std::abs(tau[2]), 0.6 * std::abs(num) / ef.eps);
+      EXPECT_EQ(tau[1], ef.mu * tau[2]);  // Eq. (16)
     }
   }
 }

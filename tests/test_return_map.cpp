@@ -243,3 +243,25 @@ TEST(Biped3d, SmallestMultiplierIsTheEnergyFeedbacksExponentialDecay) {
   EXPECT_NEAR(slope, -t_mid, 0.03 * t_mid) << "T_free = " << t_mid;
   std::printf("d ln lambda_min / d zeta = %.4f s, free-swing time per stride %.4f s\n", slope, t_mid);
 }
+
+TEST(Biped3d, ControlledGaitDoesNotDependOnTheEq17RegularisationAwayFromACrossing) {
+  // the shipped controlled gait keeps mu qd2 + qd3 far from zero, where the regularisation is exactly
+  // Eq. (17): the default eps and eps -> 0 give the same cycle, step times and multipliers
+  auto at = [](double eps) {
+    Config c = data("controlled_spline.yaml");
+    if (eps > 0) c.set_value("control.energy_feedback.eps", eps);  // else the default
+    auto map = make_return_map(c);
+    FixedPointResult r = find_fixed_point(*map, map->initial_state());
+    EXPECT_TRUE(r.converged) << r.reason;
+    return std::make_pair(r, floquet_multipliers(r.at.jacobian, map->structural_zero_count(r.at)));
+  };
+  const auto [r0, f0] = at(1e-9);
+  const auto [r1, f1] = at(0.0);
+  EXPECT_LT((r0.x - r1.x).cwiseAbs().maxCoeff(), 1e-12);
+  ASSERT_EQ(r0.at.steps.size(), r1.at.steps.size());
+  for (size_t i = 0; i < r0.at.steps.size(); ++i)
+    EXPECT_NEAR(r0.at.steps[i].duration, r1.at.steps[i].duration, 1e-12);
+  ASSERT_EQ(f0.multipliers.size(), f1.multipliers.size());
+  for (size_t i = 0; i < f0.multipliers.size(); ++i)
+    EXPECT_LT(std::abs(f0.multipliers[i].value - f1.multipliers[i].value), 1e-12) << i;
+}

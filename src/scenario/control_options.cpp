@@ -18,7 +18,7 @@ KeyGroup control_keys() {
         number_key("control.energy_feedback.E0", "J", 0.0, -1e6, 1e6,
             "desired pitch-plane energy at r_Cx = 0, Eq. (12); potential measured from the stance foot"),
         number_key("control.energy_feedback.eps", "rad/s", 0.01, 1e-9, 10,
-            "regularisation of the Eq. (17) denominator: num/den -> num den/(den^2+eps^2)"),
+            "regularisation of the Eq. (17) denominator den, acting only where |den| < 3 eps (exactly num/den beyond; C^2 blend, docs/conventions.md)"),
         number_key("control.spline_roll.q1_start", "rad", 0.0, -1, 1, "roll reference at t = 0 (Eq. 26, right support)"),
         number_key("control.spline_roll.qd1_start", "rad/s", -0.51, -10, 10, "roll reference rate at t = 0"),
         number_key("control.spline_roll.q1_end", "rad", 0.0, -1, 1, "roll reference at t = t_f"),

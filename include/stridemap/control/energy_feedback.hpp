@@ -3,10 +3,12 @@
 // CoM position along the walking direction relative to the stance foot. The torque ratio tau2 = mu tau3
 // (Eq. 16) gives Eq. (17):
 //     tau_ef = [mu, 1]^T (m_t g rdot_Cx tan(phi) - zeta (E - E_d(r_Cx))) / (mu qd2 + qd3).
-// The denominator passes through zero; we use the Tikhonov-regularised quotient
-//     num / den  ->  num den / (den^2 + eps^2),
-// which equals Eq. (17) to relative accuracy (eps/den)^2 away from zero and stays bounded (by
-// |num| / (2 eps)) at a crossing. The simulator counts the crossings (events).
+// The denominator passes through zero; only near a crossing do we regularise it:
+//     num / den  ->  num den / (den^2 + eps^2 w),  w = (1 - den^2 / (3 eps)^2)^3 for |den| < 3 eps, else 0,
+// which is exactly Eq. (17) for |den| >= 3 eps (a global Tikhonov term would move a gait whose
+// denominator never comes near zero by O((eps/den)^2)), C^2 in den (w, w', w'' vanish at 3 eps, so
+// the AD Jacobians stay smooth), and bounded by 0.6 |num| / eps at a crossing. The simulator counts
+// the crossings (events).
 #pragma once
 
 #include "stridemap/model/biped3d.hpp"
@@ -18,7 +20,7 @@ struct EnergyFeedbackParams {
   double mu = -1.0;            // torque ratio mu of Eq. (16) [-]
   double virtual_slope = 0.02; // phi in Eqs. (10)-(17) [rad]
   double E0 = 0.0;             // desired energy at r_Cx = 0, Eq. (12) [J]
-  double eps = 0.01;           // regularisation of the denominator [rad/s]
+  double eps = 0.01;           // regularisation of the denominator, acting for |den| < 3 eps [rad/s]
 };
 
 template <class T> struct PitchPlaneState {
@@ -46,6 +48,15 @@ PitchPlaneState<T> pitch_plane_state(const Biped3d& model, const Vec3T<T>& q, co
   return s;
 }
 
+// 1/den regularised near den = 0 as described above (exactly 1/den for |den| >= 3 eps).
+template <class T> T regularised_reciprocal(const T& den, double eps) {
+  const double c2 = 9.0 * eps * eps;  // (3 eps)^2
+  const T d2 = den * den;
+  if (!(d2 < c2)) return T(1.0) / den;
+  const T s = T(1.0) - d2 / c2;
+  return den / (d2 + eps * eps * s * s * s);
+}
+
 // Returns tau_ef3 = [0, tau_ef]; `denominator` receives mu qd2 + qd3.
 template <class T>
 Vec3T<T> energy_feedback_torque(const Biped3d& model, const EnergyFeedbackParams& ef, const Vec3T<T>& q,
@@ -57,7 +68,7 @@ Vec3T<T> energy_feedback_torque(const Biped3d& model, const EnergyFeedbackParams
   const T num = mt * g * s.rcx_dot * tanphi - ef.zeta * (s.energy - Ed);  // Eq. (15)
   const T den = ef.mu * qd[1] + qd[2];
   if (denominator) *denominator = den;
-  const T quotient = num * den / (den * den + ef.eps * ef.eps);           // Eq. (17), regularised
+  const T quotient = num * regularised_reciprocal(den, ef.eps);          // Eq. (17), regularised
   return Vec3T<T>(T(0.0), ef.mu * quotient, quotient);                    // Eq. (18)
 }
 
