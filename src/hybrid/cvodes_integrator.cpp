@@ -6,6 +6,7 @@
 #include <cvodes/cvodes_ls.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -66,7 +67,9 @@ CvodesIntegrator::~CvodesIntegrator() {
 
 bool CvodesIntegrator::check(int flag, const char* what) {
   if (flag >= 0) return true;
-  error_ = std::string(what) + " failed: " + CVodeGetReturnFlagName(flag);
+  char* name = CVodeGetReturnFlagName(flag);  // malloc'd by SUNDIALS: ours to free
+  error_ = std::string(what) + " failed: " + (name ? name : "unknown flag");
+  std::free(name);
   return false;
 }
 
