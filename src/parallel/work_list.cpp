@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -92,6 +93,12 @@ void run_work_list(long items, const WorkerFactory& make_worker, const WorkListO
   WorkState s;
   std::vector<std::thread> pool;
   std::string start_error;
+  // reserved up front: a bad_alloc from growing the pool with threads running would end in terminate
+  try {
+    pool.reserve(size_t(threads));
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error("cannot allocate " + std::to_string(threads) + " worker threads; use fewer threads");
+  }
   for (int w = reporting ? 0 : 1; w < threads; ++w) {
     try {
       {
@@ -104,7 +111,7 @@ void run_work_list(long items, const WorkerFactory& make_worker, const WorkListO
         --s.running;
         s.changed.notify_all();
       });
-    } catch (const std::system_error& e) {
+    } catch (const std::exception& e) {  // system_error (EAGAIN: ulimit -u, -v) or bad_alloc
       std::lock_guard<std::mutex> lock(s.mu);
       --s.running;
       s.stop = true;
