@@ -39,6 +39,7 @@ add_library(stridemap
   src/scenario/control_options.cpp
   src/scenario/integrator_options.cpp
   src/returnmap/return_map.cpp
+  src/returnmap/compute_budget.cpp
   src/fixedpoint/fixed_point.cpp
   src/fixedpoint/limit_cycle.cpp
   src/fixedpoint/design.cpp

@@ -1,11 +1,13 @@
 // stridemap: command-line entry point. Each subcommand registers itself (apps/commands_*.cpp) and has
 // --help; bad input exits with code 2 and a message naming the config key or option; numerical
-// failures are reported as labelled outcomes; anything else is an internal error, exit code 3.
+// failures are reported as labelled outcomes; a spent compute budget (budget.*) exits with code 4 and
+// the outcome budget_exhausted; anything else is an internal error, exit code 3.
 #include <glog/logging.h>
 
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "stridemap/returnmap/compute_budget.hpp"
 
 using namespace stridemap;
 using namespace stridemap::cli;
@@ -32,6 +34,9 @@ int main(int argc, char** argv) {
   } catch (const ConfigError& e) {
     std::cerr << "stridemap: error: " << e.what() << "\n";
     return 2;
+  } catch (const BudgetExhausted& e) {
+    std::cerr << "stridemap: " << e.what() << "\n";
+    return 4;
   } catch (const std::exception& e) {
     std::cerr << "stridemap: internal error: " << e.what() << "\n";
     return 3;

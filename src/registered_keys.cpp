@@ -1,6 +1,7 @@
 // The key groups of every layer, in the order `stridemap keys` and docs/config.md list them. A layer
 // that reads new keys declares them beside its reader and is named here once.
 #include "stridemap/config/keys.hpp"
+#include "stridemap/returnmap/compute_budget.hpp"
 #include "stridemap/robustness/along.hpp"
 #include "stridemap/robustness/disturbance.hpp"
 #include "stridemap/robustness/measures.hpp"
@@ -13,7 +14,7 @@ namespace stridemap {
 
 std::vector<KeyGroup> all_key_groups() {
   return {model_keys(),       control_keys(), scenario_keys(), integrator_keys(), disturbance_keys(),
-          measure_keys(),     gsn_keys(),     mfpt_keys(),     along_keys()};
+          measure_keys(),     gsn_keys(),     mfpt_keys(),     along_keys(),    budget_keys()};
 }
 
 }  // namespace stridemap

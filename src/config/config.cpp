@@ -318,6 +318,7 @@ const ConfigValue& Config::value(const std::string& key) const {
 std::map<std::string, std::string> Config::effective_values() const {
   std::map<std::string, std::string> out;
   for (const ParamSpec& p : parameter_table()) {
+    if (p.limits_only) continue;  // a rerun with a larger budget resumes the same journal
     auto it = values_.find(p.key);
     if (it != values_.end()) {
       out[p.key] = format_value(it->second);

@@ -47,6 +47,11 @@ ParamSpec required_in_file(ParamSpec spec) {
   return spec;
 }
 
+ParamSpec limits_only(ParamSpec spec) {
+  spec.limits_only = true;
+  return spec;
+}
+
 std::string effective_text(const Config& config, const std::vector<KeyGroup>& groups) {
   std::string text;
   for (const KeyGroup& g : groups)

@@ -5,6 +5,7 @@
 
 #include "stridemap/scenario/scenario.hpp"
 #include "stridemap/hybrid/simulator.hpp"
+#include "stridemap/returnmap/compute_budget.hpp"
 #include "stridemap/returnmap/step_summary.hpp"
 
 namespace stridemap {
@@ -56,6 +57,10 @@ class ConcreteMap final : public ReturnMap {
   // The k-th step of the chain: support side mode0.side * (-1)^k for the stride map; for the step map
   // always mode0.side, followed by the mirror.
   MapEvaluation evaluate_segment(int k, const Eigen::VectorXd& x0, bool with_jacobian) override {
+    charge_map_evaluation();
+    return step_segment(k, x0, with_jacobian);
+  }
+  MapEvaluation step_segment(int k, const Eigen::VectorXd& x0, bool with_jacobian) {
     MapEvaluation ev;
     const StepResult<N> r = sim_->step(State(x0), chain_mode(k), with_jacobian);
     ev.stats.add(r.stats);
@@ -82,9 +87,10 @@ class ConcreteMap final : public ReturnMap {
 
   SegmentEvaluation evaluate_shooting_segment(const ShootingSegment& seg, const Eigen::VectorXd& x0, double t0,
                                               bool with_jacobian) override {
+    charge_map_evaluation();
     SegmentEvaluation ev;
     if (seg.end == SegmentEnd::kStep) {  // a whole step (starts at step time 0)
-      const MapEvaluation m = evaluate_segment(seg.step, x0, with_jacobian);
+      const MapEvaluation m = step_segment(seg.step, x0, with_jacobian);
       ev.ok = m.ok;
       ev.outcome = m.outcome;
       ev.detail = m.detail;
@@ -194,12 +200,13 @@ class ConcreteMap final : public ReturnMap {
   }
 
   MapEvaluation evaluate(const Eigen::VectorXd& x0, bool with_jacobian) override {
+    charge_map_evaluation();
     MapEvaluation ev;
     const int n = steps_per_evaluation();
     Eigen::VectorXd x = x0;
     Eigen::MatrixXd J = Eigen::MatrixXd::Identity(N, N);
     for (int k = 0; k < n; ++k) {
-      MapEvaluation seg = evaluate_segment(k, x, with_jacobian);
+      MapEvaluation seg = step_segment(k, x, with_jacobian);
       ev.stats.add(seg.stats);
       ev.steps.push_back(seg.steps.front());
       if (!seg.ok) {
@@ -275,6 +282,7 @@ class ConcreteMap final : public ReturnMap {
 }  // namespace
 
 std::unique_ptr<ReturnMap> make_return_map(const Config& config) {
+  set_compute_budget(budget_from_config(config));
   const std::string type = config.string("model.type");
   if (type == "biped3d") return std::make_unique<ConcreteMap<Biped3dSystem>>(config);
   if (type == "compass_gait") return std::make_unique<ConcreteMap<CompassGaitSystem>>(config);

@@ -29,6 +29,7 @@ struct ParamSpec {
   std::string doc;
   bool has_default = true;
   bool required = false;  // a config file must set it (Config::from_file)
+  bool limits_only = false;  // bounds how long a run goes on, not what it computes: not in effective_values()
 };
 
 // The full table of keys (config/registry.cpp).

@@ -25,6 +25,8 @@ ParamSpec string_list_key(std::string key, std::string default_text, std::vector
 ParamSpec without_default(ParamSpec spec);
 // Every config file must set the key (Config::from_file; a text or a --set config may leave it at its default).
 ParamSpec required_in_file(ParamSpec spec);
+// The key bounds the run (a compute budget), not its results: left out of fingerprints.
+ParamSpec limits_only(ParamSpec spec);
 
 // "key=value" lines, one per key of the groups in their order, each with the config's value or its
 // default: the text a resumable run's fingerprint hashes, so that exactly the keys the run reads can

@@ -1,0 +1,41 @@
+// The compute budget of one process (one command): return-map evaluations and wall time, counted over
+// every map (clones on other threads and the maps built per walk alike) and checked once per map
+// evaluation, the unit Newton, continuation and every sweep call. When it is reached the evaluation
+// throws BudgetExhausted instead of returning, so no result is mislabelled as a fall or a failed
+// solve: the command ends with the labelled outcome `budget_exhausted`, and a journalled run keeps the
+// items it finished (a rerun with a larger budget resumes: the budget keys are not in fingerprints).
+// Integrator steps are bounded per mode by integrator.max_steps.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "stridemap/config/keys.hpp"
+
+namespace stridemap {
+
+struct ComputeBudget {
+  double wall_time = 3600.0;   // [s] since the process started
+  long map_evaluations = 10000000;
+};
+
+class BudgetExhausted : public std::exception {  // not a runtime_error: no "no cycle" handler takes it
+ public:
+  explicit BudgetExhausted(std::string what) : what_(std::move(what)) {}
+  const char* what() const noexcept override { return what_.c_str(); }
+
+ private:
+  std::string what_;
+};
+
+KeyGroup budget_keys();
+ComputeBudget budget_from_config(const Config& config);
+// The limits every later evaluation is checked against (make_return_map sets them from its config).
+void set_compute_budget(const ComputeBudget& budget);
+// Counts one map evaluation; throws BudgetExhausted once either limit is passed. No allocation
+// unless it throws.
+void charge_map_evaluation();
+// Evaluations counted so far in this process.
+long map_evaluations_used();
+
+}  // namespace stridemap
