@@ -15,6 +15,32 @@ using nlohmann::json;
 
 namespace {
 
+// A converged "cycle" whose step is a vanishing fraction of the leg is not a gait (a passive walker on
+// level ground has no energy input and settles to standing still); the verdict alone would call it
+// stable. Empty when the cycle is a gait.
+std::string degenerate_cycle_warning(const ReturnMap& map, const MapEvaluation& at) {
+  const Config& c = map.config();
+  const std::string type = map.model_type();
+  const double leg = type == "biped3d" ? c.number("model.l1")
+                     : type == "compass_gait" ? c.number("model.a") + c.number("model.b")
+                                              : 1.0;  // the simplest walker is scaled by its leg
+  const double step = at.steps.empty() ? 0.0 : at.length / double(at.steps.size());
+  if (!(std::abs(step) < 0.01 * leg)) return "";
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "degenerate cycle: mean step length %.3g is below 1%% of the leg length %.3g",
+                std::abs(step), leg);
+  std::string w = buf;
+  const double slope = c.number("ground.slope");
+  if (type != "biped3d" && slope <= 0.0) {
+    std::snprintf(buf, sizeof buf, "; a passive walker with ground.slope = %g has no energy input, so this is "
+                  "standing still, not a gait (set ground.slope > 0)", slope);
+    w += buf;
+  } else {
+    w += "; not a gait";
+  }
+  return w;
+}
+
 json multiplier_json(const Multiplier& m) {
   return json{{"re", m.value.real()}, {"im", m.value.imag()}, {"abs", m.abs()}, {"angle", m.angle()}};
 }
@@ -137,6 +163,7 @@ StabilityAnalysis analyze_stability(ReturnMap& map, const AnalyzeOptions& opt) {
     why << "; " << outside << " outside the unit circle: the periodic gait exists but small perturbations grow";
   }
   a.explanation = why.str();
+  a.warning = degenerate_cycle_warning(map, fp.at);
 
   // Figures of the gait.
   json g;
@@ -182,6 +209,7 @@ json report_json(const ReturnMap& map, const StabilityAnalysis& a) {
   j["section"] = "just after heel strike; state (q+, qd+) in the new support leg's joint coordinates";
   j["converged"] = a.converged;
   j["verdict"] = a.verdict;
+  if (!a.warning.empty()) j["warning"] = a.warning;
   j["explanation"] = a.explanation;
   j["solver"] = {{"method", a.fixed_point.method},
                  {"segments", a.fixed_point.segments},
@@ -236,6 +264,7 @@ std::string report_markdown(const ReturnMap& map, const StabilityAnalysis& a) {
   o << "Config: `" << map.config().origin() << "`; map: " << map.kind() << " (period " << map.period() << ", "
     << map.steps_per_evaluation() << " step(s) per map); section: " << j["section"].get<std::string>() << ".\n\n";
   o << "**Verdict: " << a.verdict << "** — " << a.explanation << "\n\n";
+  if (!a.warning.empty()) o << "**Warning:** " << a.warning << "\n\n";
   o << "Solver: " << solver_description(a.fixed_point) << ", residual " << a.fixed_point.residual << ", "
     << a.fixed_point.iterations << " iterations (" << a.fixed_point.reason << ").\n\n";
   if (!a.converged) return o.str();
@@ -276,6 +305,7 @@ std::string report_text(const ReturnMap& map, const StabilityAnalysis& a) {
   o << "stridemap analyze: " << map.model_type() << ", " << map.kind() << " map (" << map.steps_per_evaluation()
     << " step(s)), config " << map.config().origin() << "\n";
   o << "verdict: " << a.verdict << " -- " << a.explanation << "\n";
+  if (!a.warning.empty()) o << "warning: " << a.warning << "\n";
   o << "solver: " << solver_description(a.fixed_point) << ", residual " << a.fixed_point.residual << ", "
     << a.fixed_point.iterations << " iterations; " << a.fixed_point.reason << "\n";
   if (!a.converged) return o.str();

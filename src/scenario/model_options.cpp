@@ -23,7 +23,8 @@ KeyGroup model_keys() {
         number_key("model.leg_mass", "kg", 5.0, 1e-6, 1e4, "compass_gait: leg point mass m"),
         number_key("model.hip_mass", "kg", 10.0, 0.0, 1e4, "compass_gait: hip point mass m_h"),
         number_key("model.a", "m", 0.5, 0.0, 100, "compass_gait: distance from the foot to the leg mass"),
-        number_key("model.b", "m", 0.5, 0.0, 100, "compass_gait: distance from the leg mass to the hip"),
+        number_key("model.b", "m", 0.5, 1e-3, 100,  // a leg of a nanometre walked at 1e5 rad/s
+            "compass_gait: distance from the leg mass to the hip"),
         number_key("ground.slope", "rad", 0.0, -0.5, 0.5,
             "ground slope, downhill positive; the paper's controlled gaits walk on level ground (0)"),
   };

@@ -26,6 +26,7 @@ struct StabilityAnalysis {
   bool converged = false;
   std::string verdict;      // stable | unstable | no limit cycle found
   std::string explanation;  // why
+  std::string warning;      // the cycle is not a gait (degenerate step), or empty
   FixedPointResult fixed_point;
   FloquetResult exact;
   FloquetResult finite;
