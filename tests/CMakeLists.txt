@@ -22,6 +22,8 @@ gtest_discover_tests(stridemap_tests DISCOVERY_TIMEOUT 60)
 
 # The command line as a user meets it (help, JSON keys, bad input, labelled failures).
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
+# Compute budget, thread start and write failures, degenerate cycles (issue 16 part 4).
+add_test(NAME faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR})
 add_test(NAME install_and_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 
