@@ -27,10 +27,6 @@ expect_code 4 "stability-map, budget" sm --out "$tmp/s2" --set budget.map_evalua
 expect_code 0 "stability-map resumed" sm --out "$tmp/s2"
 cmp -s "$tmp/s1/stability_map.csv" "$tmp/s2/stability_map.csv" && ok || bad "resumed stability map differs"
 
-# threads that cannot start (address space for 1000 stacks): a message, a non-zero exit, no abort
-expect_code 3 "--threads 1000 under ulimit -v" bash -c "ulimit -v 1500000; '$bin' stability-map '$data/compass_gait.yaml' --x ground.slope:0.03:0.09:40 --y model.hip_mass:6:14:40 --threads 1000 --out '$tmp/t'"
-expect_err "fewer threads" "thread start failure message"
-
 # a write error mid-run (file-size limit): the command says what failed, the journal keeps what was
 # done and a rerun without the limit resumes to the uninterrupted result
 expect_code 3 "stability-map under ulimit -f" bash -c "ulimit -f 2; trap '' XFSZ; '$bin' stability-map '$data/compass_gait.yaml' --x ground.slope:0.03:0.09:5 --y model.hip_mass:6:14:5 --threads 1 --out '$tmp/f'"

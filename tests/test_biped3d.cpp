@@ -387,7 +387,8 @@ TEST(EnergyFeedback, RegularisedReciprocalIsExactAwayFromZeroSmoothAndBounded) {
   const double h = 1e-6 * c;
   for (double s : {1.0, -1.0}) {
     const double x = s * c;
-    EXPECT_NEAR(d1(x - h * s), d1(x + h * s), 1e-8 * std::abs(d1(x)));
+    // the two sides are 2h apart: they differ by f'' 2h (f'' = 2/x^3 outside), a jump would be O(f')
+    EXPECT_NEAR(d1(x - h * s), d1(x + h * s), 1.01 * 2 * h * 2 / std::pow(std::abs(x), 3));
     const double inside = (d1(x - h * s) - d1(x - 3 * h * s)) / (2 * h * s);
     const double outside = (d1(x + 3 * h * s) - d1(x + h * s)) / (2 * h * s);
     EXPECT_NEAR(inside, outside, 1e-3 * std::abs(outside)) << s;
