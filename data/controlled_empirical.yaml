@@ -21,9 +21,9 @@ control:
   terms: [lc, empirical_roll]
   energy_feedback:
     zeta: 10.0
-    mu: -5.32393322129
+    mu: -5.32393227185
     virtual_slope: 0.02
-    E0: 150.348628452
+    E0: 150.348626733
   empirical_roll:
     k: 3000.0
     sign: 1.0

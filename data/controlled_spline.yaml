@@ -20,9 +20,9 @@ control:
   terms: [lc, spline_roll]
   energy_feedback:
     zeta: 10.0
-    mu: -5.32393322129
+    mu: -5.32393227185
     virtual_slope: 0.02
-    E0: 150.348628452
+    E0: 150.348626733
   spline_roll:          # Eq. (26) boundary conditions as printed in the text (right support)
     q1_start: 0.0
     qd1_start: -0.51
@@ -32,8 +32,8 @@ control:
     kp_rate: 1000.0
     kd_rate: 1000.0
 initial:
-  q: [0.000847345507815, -0.19, 0.381341321026]
-  qd: [-0.540275625836, 0.819416646669, -0.375864431652]
+  q: [0.000847345587477, -0.19, 0.381341321151]
+  qd: [-0.540275628865, 0.819416616595, -0.375864423531]
   side: right
 section:
   map: stride
