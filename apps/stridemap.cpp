@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "stridemap/robustness/walker.hpp"
 #include "stridemap/returnmap/compute_budget.hpp"
 
 using namespace stridemap;
@@ -38,6 +39,9 @@ int main(int argc, char** argv) {
   } catch (const BudgetExhausted& e) {
     std::cerr << "stridemap: " << e.what() << "\n";
     return 4;
+  } catch (const NoCycleError& e) {  // a numerical outcome of the config's gait, not a fault of ours
+    std::cerr << "stridemap: no_cycle: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "stridemap: internal error: " << e.what() << "\n";
     return 3;

@@ -171,4 +171,8 @@ for f in along/push_limit_along.png along/push_limit_along.svg cmp/survival_comp
   [ -s "$tmp/$f" ] && ok || bad "missing figure $f"
 done
 
+# a gait without a limit cycle is a labelled numerical outcome (exit 1, no_cycle), not an internal error
+expect_code 1 "robustness without a cycle" "$bin" robustness "$data/compass_gait.yaml" --measure push_limit --set ground.slope=0.3
+expect_err "no_cycle" "no cycle labelled"
+
 finish
