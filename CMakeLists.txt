@@ -94,7 +94,15 @@ target_link_libraries(stridemap PUBLIC Eigen3::Eigen SUNDIALS::cvodes_shared SUN
   PRIVATE yaml-cpp)
 target_compile_options(stridemap PRIVATE -Wall -Wextra)
 
-add_executable(stridemap_cli apps/stridemap.cpp apps/commands_model.cpp apps/commands_simulate.cpp apps/commands_analyze.cpp apps/commands_design.cpp apps/commands_robustness.cpp apps/commands_diagrams.cpp apps/commands_continue.cpp apps/commands_keys.cpp apps/cli_output.cpp)
+# The subcommands (each registers itself on the CLI::App) and their output helpers; apps/stridemap.cpp
+# holds main. The CLI fuzz target (tests/fuzz) compiles the same list.
+set(STRIDEMAP_COMMAND_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_simulate.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_analyze.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_design.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_robustness.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_diagrams.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_continue.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_keys.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_output.cpp)
+add_executable(stridemap_cli apps/stridemap.cpp ${STRIDEMAP_COMMAND_SOURCES})
 set_target_properties(stridemap_cli PROPERTIES OUTPUT_NAME stridemap)
 target_link_libraries(stridemap_cli PRIVATE stridemap nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(stridemap_cli PRIVATE -Wall -Wextra)

@@ -13,8 +13,8 @@ target_link_libraries(fuzz_config PRIVATE stridemap)
 target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer)
 
-# The subcommands' option registration is compiled again here (apps/stridemap.cpp holds main).
-file(GLOB STRIDEMAP_COMMAND_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/commands_*.cpp)
+# The subcommands' option registration is compiled again here (STRIDEMAP_COMMAND_SOURCES, the
+# top-level CMakeLists.txt's list; apps/stridemap.cpp holds main).
 add_executable(fuzz_cli_args fuzz_cli_args.cpp ${STRIDEMAP_COMMAND_SOURCES})
 target_link_libraries(fuzz_cli_args PRIVATE stridemap nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(fuzz_cli_args PRIVATE STRIDEMAP_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis")
