@@ -195,3 +195,19 @@ TEST(ConfigFile, NonScalarLongKeysAndHugeListsAreNamed) {
   list += "]\n";
   EXPECT_TRUE(contains(config_error([&] { Config::from_yaml_text(list); }), "initial.q: a list of 20000 values"));
 }
+
+// yaml-cpp 0.7's LoadAll looped forever on this input (found by tests/fuzz/fuzz_config); the loader
+// must end on it, with a result or a ConfigError.
+TEST(ConfigFile, InputThatHungYamlLoadAllEnds) {
+  std::ifstream in(std::string(STRIDEMAP_SOURCE_DIR) + "/tests/fuzz/corpus_config/loadall_hang.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  ASSERT_GT(ss.str().size(), 500u);
+  try {
+    Config::from_yaml_text(ss.str());
+  } catch (const ConfigError&) {
+  }
+  EXPECT_TRUE(contains(config_error([] { Config::from_yaml_text("model: {type: compass_gait}\n...\nground: {slope: 0}\n"); }),
+                       "second YAML document"));
+  EXPECT_NO_THROW(Config::from_yaml_text("---\nmodel: {type: compass_gait}\n...\n# done\n"));
+}

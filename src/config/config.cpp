@@ -185,16 +185,28 @@ void Config::validate(const std::string& key, ConfigValue& v) const {
 Config Config::from_yaml_text(const std::string& text, const std::string& origin) {
   Config c;
   c.origin_ = origin;
-  std::vector<YAML::Node> documents;
+  // YAML::Load reads the first document; a marker starting another one after content is an error
+  // (yaml-cpp 0.7's LoadAll can loop forever on malformed input, found by tests/fuzz/fuzz_config).
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(origin + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  if (documents.size() > 1)
-    throw ConfigError(origin + ": a second YAML document at " + line_of(documents[1]) +
-                      " ('---'): a config is one document");
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
+  std::istringstream lines(text);
+  std::string line;
+  bool content = false, ended = false;  // content seen; an end marker ('...') seen after it
+  for (long n = 1; std::getline(lines, line); ++n) {
+    const bool marker = (line.rfind("---", 0) == 0 || line.rfind("...", 0) == 0) &&
+                        (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+    const size_t first = line.find_first_not_of(" \t\r");
+    const bool text_line = !marker && first != std::string::npos && line[first] != '#';
+    if ((marker && line[0] == '-' && content) || (text_line && ended))
+      throw ConfigError(origin + ": a second YAML document at line " + std::to_string(n) +
+                        ": a config is one document");
+    if (marker && line[0] == '.') ended = content;
+    content = content || text_line;
+  }
   std::map<std::string, YAML::Node> flat;
   flatten(root, "", flat, 0);
   for (const auto& [key, node] : flat) {
