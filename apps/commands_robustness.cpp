@@ -125,9 +125,23 @@ struct MpiSession {
     if (active) MPI_Finalize();
 #endif
   }
-  void abort() {
+  // Ends every rank at once with `code` (the failing rank has printed its message).
+  void abort(int code) {
 #ifdef STRIDEMAP_HAVE_MPI
-    if (active && size > 1) MPI_Abort(MPI_COMM_WORLD, 3);
+    if (active && size > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+    (void)code;
+  }
+  // Rank 0's `text` on every rank.
+  void broadcast(std::string& text) const {
+#ifdef STRIDEMAP_HAVE_MPI
+    if (!active || size == 1) return;
+    int n = static_cast<int>(text.size());
+    MPI_Bcast(&n, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    text.resize(static_cast<size_t>(n));
+    MPI_Bcast(text.data(), n, MPI_CHAR, 0, MPI_COMM_WORLD);
+#else
+    (void)text;
 #endif
   }
   // Every rank ends with every record: the records of each rank as JSON text, all-gathered.
@@ -174,8 +188,17 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
       configs.emplace_back(path, load_config(other));  // the same --set overrides
     }
   }
-  // the folder created, writable and locked before any sample (rank 0 alone writes, so alone locks)
-  prepare_output(out_dir, mpi.rank == 0);
+  // The folder created, writable and locked before any sample. Rank 0 alone writes, so alone locks, and
+  // its verdict is every rank's: a refused lock must not leave the others waiting in the first exchange.
+  std::string refused;
+  if (mpi.rank == 0) try {
+      prepare_output(out_dir, true);
+    } catch (const ConfigError& e) {
+      refused = e.what();
+    }
+  mpi.broadcast(refused);
+  if (!refused.empty()) throw ConfigError(refused);
+  if (mpi.rank != 0) prepare_output(out_dir, false);
   SweepOptions sweep;
   sweep.threads = threads;
   sweep.rank = mpi.rank;
@@ -194,10 +217,11 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
     } else {
       r = run_measure(measure, config, sweep);
     }
-  } catch (const ConfigError&) {
-    throw;  // the same on every rank
   } catch (...) {
-    mpi.abort();
+    // A failure of one rank (its journal's lock, its disk, its threads) must not leave the others
+    // waiting for it: the message first, then every rank ends with its exit code.
+    if (mpi.size == 1) throw;
+    mpi.abort(report_failure(std::current_exception()));
     throw;
   }
   const bool complete = mode.empty() ? r.complete : table.complete;

@@ -42,4 +42,19 @@ ls "$tmp/two"/survival.survival.journal.rank0of2 "$tmp/two"/survival.survival.jo
   --set disturbance.terrain.height_sd=0.002 --set robustness.samples=9 --set robustness.steps=10 >/dev/null 2>"$tmp/err" \
   && grep -q " 0 samples computed" "$tmp/err" && ok || bad "rerun under MPI did not resume: $(cat "$tmp/err")"
 cmp -s "$tmp/one/survival.csv" "$tmp/two/survival.csv" && ok || bad "resumed CSV differs"
+
+# a folder another run holds (its lock taken here by flock(1)): every rank ends at once with rank 0's
+# message and exit 2, none is left waiting for it
+mkdir -p "$tmp/held"; exec 9>"$tmp/held/.stridemap.lock"; flock -n 9 || bad "could not take the test lock"
+expect_code 2 "2 ranks into a locked folder" timeout 60 "${mpi[@]}" "$bin" robustness "$data/compass_gait.yaml" \
+  --measure survival --threads 1 --out "$tmp/held" --set robustness.samples=9 --set robustness.steps=10
+expect_err "another stridemap run is writing" "locked folder under MPI names the cause"
+# a failure of one rank mid-run (its own journal is held): the message, and no rank waits for it
+exec 9>&-
+mkdir -p "$tmp/rank1"; exec 8>"$tmp/rank1/survival.survival.journal.rank1of2"; flock -n 8 || bad "could not lock rank 1's journal"
+expect_code 2 "rank 1's journal held" timeout 60 "${mpi[@]}" "$bin" robustness "$data/compass_gait.yaml" \
+  --measure survival --threads 1 --out "$tmp/rank1" --set disturbance.terrain.height_sd=0.002 \
+  --set robustness.samples=9 --set robustness.steps=10
+expect_err "another run is writing" "rank 1's refusal is printed"
+exec 8>&-
 finish
