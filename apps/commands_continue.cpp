@@ -24,6 +24,7 @@
 #include "stridemap/continuation/continuation.hpp"
 #include "stridemap/fixedpoint/limit_cycle.hpp"
 #include "stridemap/parallel/hash.hpp"
+#include "stridemap/returnmap/compute_budget.hpp"
 
 namespace stridemap::cli {
 
@@ -169,7 +170,7 @@ bool load_stored(const Output& out, const std::string& name, Branch& b) {
 }
 
 bool resumable(const Branch& b, long max_points) {
-  return b.end == BranchEnd::kInterrupted || b.end == BranchEnd::kRunning ||
+  return b.end == BranchEnd::kInterrupted || b.end == BranchEnd::kRunning || b.end == BranchEnd::kBudgetExhausted ||
          (b.end == BranchEnd::kMaxPoints && static_cast<long>(b.points.size()) < max_points);
 }
 
@@ -202,11 +203,10 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
 
   Output out;
   out.dir = out_dir;
-  std::string text = read_text(o.config_path);
-  for (const std::string& s : o.sets) text += "\n--set " + s;
+  // what the branch depends on: every effective key but the limits (a rerun with a larger budget resumes)
   out.fingerprint = {{"command", "continue"}, {"param", key},          {"from", p0},
                      {"to", to},              {"step", step},          {"switch_pd", switch_pd},
-                     {"config_hash", fnv1a64_hex(text)}};
+                     {"config_hash", fnv1a64_hex(json(c.effective_values()).dump())}};
   Branch stored1, stored2;
   const bool have1 = load_stored(out, "branch", stored1);
   const bool have2 = have1 && switch_pd && load_stored(out, "branch_period2", stored2);
@@ -290,7 +290,8 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
       break;
     }
   std::unique_ptr<ParametricMap> doubled;
-  if (switch_pd && pd && br1.end != BranchEnd::kInterrupted) {
+  std::string budget_spent;  // the budget ran out before the period-2 branch had a point
+  if (switch_pd && pd && br1.end != BranchEnd::kInterrupted && br1.end != BranchEnd::kBudgetExhausted) {
     doubled = family.doubled();
     phase = "branch_period2";
     ContinuationOptions opt2 = opt;
@@ -300,10 +301,15 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
       const bool again = resumable(stored2, max_points);
       resumed = resumed || again;
       br2 = again ? extend_branch(*doubled, stored2, opt2) : stored2;
+      has2 = true;
     } else {
-      br2 = pd_to_doubled_branch(*doubled, *pd, opt2);
+      try {
+        br2 = pd_to_doubled_branch(*doubled, *pd, opt2);
+        has2 = true;
+      } catch (const BudgetExhausted& e) {
+        budget_spent = e.what();
+      }
     }
-    has2 = true;
   }
   std::signal(SIGINT, previous);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -340,6 +346,12 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
       std::cout << "wrote " << out.path("branch.csv") << ", branch.json, bifurcations.json"
                 << (has2 ? ", branch_period2.csv, branch_period2.json" : "") << "\n";
   }
+  for (const Branch* b : {&br1, has2 ? &br2 : nullptr})
+    if (b && b->end == BranchEnd::kBudgetExhausted) budget_spent = b->end_detail;
+  if (!budget_spent.empty())  // the outcome after the files: what was done is kept
+    throw BudgetExhausted(budget_spent + (out.dir.empty() ? std::string()
+                                                          : "; the branch so far is in " + out.dir +
+                                                                ", a rerun with a larger budget resumes from it"));
   if (interrupted) {
     std::cerr << "stridemap continue: interrupted"
               << (out.dir.empty() ? "" : "; run the same command again to resume from " + out.path("branch.json"))

@@ -42,6 +42,7 @@ const char* branch_end_name(BranchEnd e) {
     case BranchEnd::kParameterBound: return "parameter_bound";
     case BranchEnd::kInterrupted: return "interrupted";
     case BranchEnd::kClosedLoop: return "closed_loop";
+    case BranchEnd::kBudgetExhausted: return "budget_exhausted";
   }
   return "unknown";
 }
@@ -142,7 +143,7 @@ BifurcationType bifurcation_type(const std::string& s) {
 
 BranchEnd branch_end(const std::string& s) {
   for (BranchEnd e : {BranchEnd::kRunning, BranchEnd::kReachedTarget, BranchEnd::kMaxPoints, BranchEnd::kFallBoundary,
-                      BranchEnd::kSolverFailed, BranchEnd::kParameterBound, BranchEnd::kInterrupted, BranchEnd::kClosedLoop})
+                      BranchEnd::kSolverFailed, BranchEnd::kParameterBound, BranchEnd::kInterrupted, BranchEnd::kClosedLoop, BranchEnd::kBudgetExhausted})
     if (s == branch_end_name(e)) return e;
   throw std::runtime_error("unknown branch end '" + s + "'");
 }

@@ -1,6 +1,8 @@
 // Pseudo-arclength continuation with bifurcation detection and location (see the header).
 #include "stridemap/continuation/continuation.hpp"
 
+#include "stridemap/returnmap/compute_budget.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -512,14 +514,23 @@ Branch extend_branch(ParametricMap& F, Branch br, const ContinuationOptions& opt
       break;
     }
     const BranchPoint a = br.points.back();
-    StepOutcome s = step(F, a, opt, br);
+    StepOutcome s;
+    const size_t bifurcations_before = br.bifurcations.size();
+    try {  // a spent budget ends the branch after its last whole point (step and detection from a are redone on resume)
+      s = step(F, a, opt, br);
+      if (s.ok) detect(F, a, s.point, static_cast<int>(br.points.size()) - 1, opt, br);
+    } catch (const BudgetExhausted& e) {
+      br.bifurcations.erase(br.bifurcations.begin() + static_cast<long>(bifurcations_before), br.bifurcations.end());
+      br.end = BranchEnd::kBudgetExhausted;
+      br.end_detail = e.what();
+      break;
+    }
     if (!s.ok) {
       br.end = s.end;
       br.end_outcome = s.outcome;
       br.end_detail = s.detail;
       break;
     }
-    detect(F, a, s.point, static_cast<int>(br.points.size()) - 1, opt, br);
     br.points.push_back(std::move(s.point));
     if (s.end == BranchEnd::kRunning && closes_loop(br, opt.parameter_scale)) {
       br.end = BranchEnd::kClosedLoop;

@@ -32,6 +32,7 @@ std::function<void(long, long)> progress_line(const JournalledOptions& o, long r
 JournalledResult run_journalled(long items, const ItemTaskFactory& make_task, const JournalledOptions& o) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
+  if (o.before_compute) o.before_compute(items);  // before the journal holds a record slot per item
   Journal journal(rank_journal_path(o.journal, o.rank, o.ranks), o.fingerprint, items);
   JournalledResult res;
   res.records = std::move(journal.records());

@@ -61,6 +61,16 @@ void charge_map_evaluation() {
                           " return-map evaluations; raise it with --set budget.wall_time=SECONDS");
 }
 
+void require_map_evaluations(long at_least, const std::string& what) {
+  const long used = g_used.load(std::memory_order_relaxed);
+  const long max_evaluations = g_max_evaluations.load(std::memory_order_relaxed);
+  if (at_least > max_evaluations - used)
+    throw BudgetExhausted("budget_exhausted: " + what + " need at least " + std::to_string(at_least) +
+                          " return-map evaluations, more than the " + std::to_string(max_evaluations - used) +
+                          " budget.map_evaluations leaves; nothing was computed: make the run smaller or raise "
+                          "it with --set budget.map_evaluations=N");
+}
+
 long map_evaluations_used() { return g_used.load(std::memory_order_relaxed); }
 
 }  // namespace stridemap

@@ -68,6 +68,8 @@ enum class BranchEnd {
   kParameterBound,   // stopped exactly at p_min or p_max (the key's documented range)
   kInterrupted,      // stopped by the caller (on_point returned false); can be resumed
   kClosedLoop,       // the branch came back to its first point (an isola or a loop): every point is known
+  kBudgetExhausted,  // the compute budget (budget.*, returnmap/compute_budget.hpp) ran out: the points so
+                     // far are kept and a rerun with a larger budget resumes; end_detail says which limit
 };
 const char* branch_end_name(BranchEnd e);
 

@@ -28,6 +28,9 @@ struct JournalledOptions {
   // where another rank computed them); must leave every rank with all records. The library knows no
   // MPI; the command line supplies an allgather (apps/commands_robustness.cpp).
   std::function<void(std::vector<nlohmann::json>& records)> merge;
+  // Called with the number of items before the journal is opened or any item started: a check that
+  // may refuse the run (a compute budget it cannot fit).
+  std::function<void(long items_to_compute)> before_compute;
 };
 
 struct JournalledResult {

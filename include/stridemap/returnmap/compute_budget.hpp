@@ -35,6 +35,9 @@ void set_compute_budget(const ComputeBudget& budget);
 // Counts one map evaluation; throws BudgetExhausted once either limit is passed. No allocation
 // unless it throws.
 void charge_map_evaluation();
+// Refuses up front (BudgetExhausted) a run that cannot finish: `what` needs `at_least` more evaluations
+// than the budget leaves (a sweep of n walks makes at least n), so it ends at once, not after an hour.
+void require_map_evaluations(long at_least, const std::string& what);
 // Evaluations counted so far in this process.
 long map_evaluations_used();
 

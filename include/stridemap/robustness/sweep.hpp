@@ -17,6 +17,7 @@
 
 #include "stridemap/parallel/hash.hpp"
 #include "stridemap/parallel/journalled_run.hpp"
+#include "stridemap/returnmap/compute_budget.hpp"
 
 namespace stridemap {
 
@@ -25,8 +26,14 @@ using SweepResult = JournalledResult;
 using SampleTask = ItemTask;
 using TaskFactory = ItemTaskFactory;
 
+// A sample makes at least one return-map evaluation: a sweep with more samples left than the compute
+// budget allows is refused before it starts (returnmap/compute_budget.hpp).
 inline SweepResult run_sweep(long samples, const TaskFactory& make_task, const SweepOptions& options) {
-  return run_journalled(samples, make_task, options);
+  SweepOptions o = options;
+  o.before_compute = [label = options.label](long n) {
+    require_map_evaluations(n, std::to_string(n) + " samples" + (label.empty() ? "" : " of " + label));
+  };
+  return run_journalled(samples, make_task, o);
 }
 
 }  // namespace stridemap
