@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <CLI/CLI.hpp>
+#include <exception>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -48,6 +49,10 @@ void prepare_output(const std::string& dir, bool lock = true);
 // Removes the folders prepare_output created (while empty but for the lock): a run refused by an input
 // check made later (main, on ConfigError) writes nothing.
 void discard_output();
+// Prints the labelled message of a command's failure on stderr and returns its exit code: 2 bad input
+// (ConfigError; what prepare_output created is removed), 1 no_cycle, 4 budget_exhausted, 5 resources
+// (threads, memory, disk), 3 anything else (internal error).
+int report_failure(const std::exception_ptr& failure);
 // A single output file (--markdown): not an input config, not a directory, its folder writable.
 void check_output_file(const std::string& option, const std::string& path);
 // Writes `content` to `path` atomically: mkstemp in its folder, fsync, rename; never onto an input.

@@ -19,6 +19,9 @@
 #include <utility>
 
 #include "cli_common.hpp"
+#include "stridemap/parallel/resource_error.hpp"
+#include "stridemap/returnmap/compute_budget.hpp"
+#include "stridemap/robustness/walker.hpp"
 
 extern char** environ;
 
@@ -27,6 +30,13 @@ namespace stridemap::cli {
 namespace {
 
 std::string os_reason() { return std::strerror(errno); }
+
+// A failed write: the machine's refusal (disk full, quota, I/O error, file-size limit) is a resource
+// failure, exit 5; anything else (permissions, a read-only folder) a fault of the output path, exit 2.
+[[noreturn]] void throw_write_failure(const std::string& message, int error) {
+  if (error == ENOSPC || error == EDQUOT || error == EIO || error == EFBIG) throw ResourceError(message);
+  throw ConfigError(message);
+}
 
 std::string parent_of(const std::string& path) {
   const size_t slash = path.find_last_of('/');
@@ -177,6 +187,36 @@ void discard_output() {
   c = {};
 }
 
+int report_failure(const std::exception_ptr& failure) {
+  try {
+    std::rethrow_exception(failure);
+  } catch (const ConfigError& e) {
+    discard_output();
+    std::cerr << "stridemap: error: " << e.what() << "\n";
+    return 2;
+  } catch (const BudgetExhausted& e) {
+    std::cerr << "stridemap: " << e.what() << "\n";
+    return 4;
+  } catch (const NoCycleError& e) {  // a numerical outcome of the config's gait, not a fault of ours
+    std::cerr << "stridemap: no_cycle: " << e.what() << "\n";
+    return 1;
+  } catch (const ResourceError& e) {  // threads, disk space: the same command succeeds with more of them
+    discard_output();
+    std::cerr << "stridemap: resources: " << e.what() << "\n";
+    return 5;
+  } catch (const std::bad_alloc&) {
+    discard_output();
+    std::cerr << "stridemap: resources: out of memory; use fewer threads or a smaller problem\n";
+    return 5;
+  } catch (const std::exception& e) {
+    std::cerr << "stridemap: internal error: " << e.what() << "\n";
+    return 3;
+  } catch (...) {
+    std::cerr << "stridemap: internal error: unknown exception\n";
+    return 3;
+  }
+}
+
 void check_output_file(const std::string& option, const std::string& path) {
   refuse_input(option, path);
   struct stat st {};
@@ -193,10 +233,10 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   const int fd = mkstemp(tmpl.data());
   if (fd < 0) throw ConfigError("cannot create a temporary file in '" + parent_of(path) + "': " + os_reason());
   auto fail = [&](const std::string& what) {
-    const std::string reason = os_reason();
+    const int error = errno;
     close(fd);
     unlink(tmpl.c_str());
-    throw ConfigError(what + " '" + path + "': " + reason);
+    throw_write_failure(what + " '" + path + "': " + std::strerror(error), error);
   };
   fchmod(fd, file_mode());
   for (size_t done = 0; done < content.size();) {
@@ -207,8 +247,9 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   }
   if (fsync(fd) != 0) fail("cannot sync");
   if (close(fd) != 0) {
+    const int error = errno;
     unlink(tmpl.c_str());
-    throw ConfigError("cannot write '" + path + "': " + os_reason());
+    throw_write_failure("cannot write '" + path + "': " + std::strerror(error), error);
   }
   if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
     const std::string reason = os_reason();

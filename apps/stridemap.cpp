@@ -1,14 +1,13 @@
 // stridemap: command-line entry point. Each subcommand registers itself (apps/commands_*.cpp) and has
 // --help; bad input exits with code 2 and a message naming the config key or option; numerical
 // failures are reported as labelled outcomes; a spent compute budget (budget.*) exits with code 4 and
-// the outcome budget_exhausted; anything else is an internal error, exit code 3.
+// the outcome budget_exhausted; refused threads, memory or disk exit with code 5 (resources); anything
+// else is an internal error, exit code 3 (cli_output.cpp, report_failure).
 #include <glog/logging.h>
 
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "stridemap/robustness/walker.hpp"
-#include "stridemap/returnmap/compute_budget.hpp"
 
 using namespace stridemap;
 using namespace stridemap::cli;
@@ -32,19 +31,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
-  } catch (const ConfigError& e) {
-    discard_output();
-    std::cerr << "stridemap: error: " << e.what() << "\n";
-    return 2;
-  } catch (const BudgetExhausted& e) {
-    std::cerr << "stridemap: " << e.what() << "\n";
-    return 4;
-  } catch (const NoCycleError& e) {  // a numerical outcome of the config's gait, not a fault of ours
-    std::cerr << "stridemap: no_cycle: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "stridemap: internal error: " << e.what() << "\n";
-    return 3;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
   return exit_code;
 }

@@ -12,6 +12,7 @@
 
 #include "stridemap/config/config.hpp"
 #include "stridemap/parallel/hash.hpp"
+#include "stridemap/parallel/resource_error.hpp"
 
 namespace stridemap {
 
@@ -85,10 +86,10 @@ Journal::Journal(const std::string& path, const std::string& fingerprint, long i
     const long valid = read_back(header, options);
     if (valid < 0) {
       if (::ftruncate(fd_, 0) != 0 || ::lseek(fd_, 0, SEEK_SET) != 0 || !write_all(fd_, header))
-        throw std::runtime_error("cannot write the journal " + path_ + ": " + error_text());
+        throw ResourceError("cannot write the journal " + path_ + ": " + error_text());
       ::fsync(fd_);
     } else if (::ftruncate(fd_, valid) != 0 || ::lseek(fd_, valid, SEEK_SET) != valid) {
-      throw std::runtime_error("cannot truncate the journal " + path_ + ": " + error_text());
+      throw ResourceError("cannot truncate the journal " + path_ + ": " + error_text());
     }
   } catch (...) {
     ::close(fd_);
@@ -140,7 +141,12 @@ void Journal::append(long index, const std::string& json_text) {
   if (path_.empty()) return;
   const std::string line = record_line(index, json_text);
   std::lock_guard<std::mutex> lock(mu_);
-  if (fd_ < 0 || !write_all(fd_, line)) throw std::runtime_error("cannot write the journal " + path_);
+  if (fd_ < 0 || !write_all(fd_, line)) {
+    const long kept = resumed_ + appended_;
+    throw ResourceError("cannot write the journal " + path_ + ": " + error_text() + "; the " + std::to_string(kept) +
+                        " of " + std::to_string(items_) + " items finished are kept in it and a rerun resumes from them");
+  }
+  ++appended_;
   const auto now = std::chrono::steady_clock::now();
   if (now - last_sync_ > std::chrono::seconds(1)) {
     ::fsync(fd_);

@@ -1,6 +1,8 @@
 // The work-list runner: std::thread workers over a shared cursor, errors kept by item index.
 #include "stridemap/parallel/work_list.hpp"
 
+#include "stridemap/parallel/resource_error.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -97,7 +99,7 @@ void run_work_list(long items, const WorkerFactory& make_worker, const WorkListO
   try {
     pool.reserve(size_t(threads));
   } catch (const std::bad_alloc&) {
-    throw std::runtime_error("cannot allocate " + std::to_string(threads) + " worker threads; use fewer threads");
+    throw ResourceError("cannot allocate " + std::to_string(threads) + " worker threads; use fewer (--threads)");
   }
   for (int w = reporting ? 0 : 1; w < threads; ++w) {
     try {
@@ -116,7 +118,7 @@ void run_work_list(long items, const WorkerFactory& make_worker, const WorkListO
       --s.running;
       s.stop = true;
       start_error = "cannot start worker thread " + std::to_string(w + 1) + " of " + std::to_string(threads) +
-                    " (" + e.what() + "); use fewer threads";
+                    " (" + e.what() + "); use fewer (--threads)";
       break;
     }
   }
@@ -127,7 +129,7 @@ void run_work_list(long items, const WorkerFactory& make_worker, const WorkListO
       work(s, items, make_worker, 0);
   }
   for (std::thread& t : pool) t.join();
-  if (!start_error.empty()) throw std::runtime_error(start_error);
+  if (!start_error.empty()) throw ResourceError(start_error);
   if (s.error) std::rethrow_exception(s.error);
   if (reporting) options.progress(items, items);
 }

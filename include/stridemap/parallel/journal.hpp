@@ -63,6 +63,7 @@ class Journal {
   std::vector<nlohmann::json> records_;
   std::vector<char> done_;
   long resumed_ = 0;
+  long appended_ = 0;  // records written by append (under mu_)
   std::chrono::steady_clock::time_point last_sync_;
 };
 

@@ -5,7 +5,7 @@
 // Failures: an exception thrown by an item (or by a worker's setup) stops the workers from taking more
 // items; after all are joined the exception of the lowest item index is rethrown (the same one whatever
 // T: every item below it was taken before it and has finished). A thread that cannot be started is a
-// std::runtime_error, not std::terminate.
+// ResourceError (resource_error.hpp), not std::terminate.
 #pragma once
 
 #include <functional>
