@@ -25,8 +25,12 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
 # Bad command-line values and unsafe outputs: exit 2 naming the cause, nothing written (issue 16).
 add_test(NAME bad_input_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
 # Compute budget, thread start and write failures, degenerate cycles (issue 16 part 4).
+set(faults_build "")
+if(STRIDEMAP_SANITIZE)
+  set(faults_build sanitized)  # skips the address-space limit case: a sanitized build reserves terabytes
+endif()
 add_test(NAME faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data
-                          "$<$<BOOL:${STRIDEMAP_SANITIZE}>:sanitized>")
+                          ${faults_build})
 add_test(NAME plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR})
 # Not in a sanitized build: its static library needs the sanitizer runtime at the consumer's link, and
 # packaging is the normal build's to check.
