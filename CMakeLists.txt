@@ -85,6 +85,9 @@ add_library(stridemap
   src/continuation/branch.cpp
   src/continuation/continuation.cpp
   src/continuation/branch_switching.cpp
+  src/continuation/two_parameter_map.cpp
+  src/continuation/normal_forms.cpp
+  src/continuation/bifurcation_curve.cpp
 )
 add_library(stridemap::stridemap ALIAS stridemap)
 target_include_directories(stridemap PUBLIC

@@ -11,6 +11,7 @@ add_executable(stridemap_tests
   test_data_configs.cpp
   test_diagrams.cpp
   test_continuation.cpp
+  test_bifurcation_curve.cpp
   test_bifurcation_curves.cpp
   test_parallel.cpp
 )

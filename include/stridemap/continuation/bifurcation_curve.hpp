@@ -1,0 +1,67 @@
+// Curves of fold and period-doubling points of a two-parameter family of maps (two_parameter_map.hpp),
+// continued by pseudo-arclength on the minimally augmented defining system (Govaerts, Numerical Methods
+// for Bifurcations of Dynamical Equilibria, 2000, Ch. 4; Kuznetsov, Elements, Sec. 10.3):
+//   unknowns z = (x, p1, p2) in R^{n+2};  G(z) = [ F(x, p) - x ; g(x, p) ] in R^{n+1}, where
+//   [ A  b ; c^T 0 ] [ v ; g ] = [ 0 ; 1 ],  A = F_x - I (fold) or F_x + I (period doubling),
+//   so g = 0 exactly where A is singular. Borders b, c: the left and right null vectors of the previous
+//   point's A (kept fixed during a correction). g_z = -w^T A_z v with [A^T c ; b^T 0][w ; g] = [0 ; 1];
+//   A_z v by central differences of the exact Jacobian (along v for the x part: 2 Jacobians; in each
+//   parameter: 2 Jacobians).
+// Predictor-corrector as in continuation.hpp: tangent from [G_z ; t_prev^T] t = [0 ; 1], arclength in
+// (x, p1 / s1, p2 / s2), steps grown after easy corrections and halved on failures.
+// Along the curve, codimension-two points are detected by sign changes of test functions of the other
+// multipliers (the critical one removed) and located by bisection in the arclength:
+//   fold curve:             1:1 resonance (another multiplier 1), fold-flip (another -1),
+//                           fold-Neimark-Sacker (a complex pair on the unit circle), cusp (a = 0);
+//   period-doubling curve:  1:2 resonance (another multiplier -1), fold-flip (another 1),
+//                           flip-Neimark-Sacker (a complex pair on the unit circle), generalised flip (c = 0).
+// The normal-form coefficient (normal_forms.hpp) is computed at every point.
+#pragma once
+
+#include <Eigen/Dense>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "stridemap/continuation/normal_forms.hpp"
+#include "stridemap/continuation/two_parameter_map.hpp"
+
+namespace stridemap {
+
+struct CurvePoint {
+  Eigen::VectorXd x;
+  Eigen::Vector2d p;
+  std::vector<std::complex<double>> multipliers;  // of F_x, by decreasing modulus
+  NormalForm normal_form;
+};
+
+struct Codim2Point {
+  std::string type;     // "resonance_1_1", "resonance_1_2", "fold_flip", "fold_neimark_sacker",
+                        // "flip_neimark_sacker", "cusp", "generalised_flip"
+  CurvePoint at;
+  double accuracy = 0.0;  // arclength bracket width at the end of the bisection
+};
+
+struct BifurcationCurve {
+  NormalFormType type = NormalFormType::kFold;
+  std::vector<CurvePoint> points;  // the backward half reversed, then the forward half
+  std::vector<Codim2Point> codim2;
+  std::string end_backward, end_forward;  // why each half ended
+};
+
+struct CurveOptions {
+  Eigen::Vector2d scale = Eigen::Vector2d::Ones();  // parameter scales in the arclength
+  double ds = 0.02, ds_min = 1e-7, ds_max = 0.2;
+  int max_points = 200;                               // per direction
+  Eigen::Vector2d p_min = Eigen::Vector2d::Constant(-1e300), p_max = Eigen::Vector2d::Constant(1e300);
+  double tolerance = 1e-11;                           // Newton on G, max norm
+  double locate_tolerance = 1e-10;                    // arclength bracket of a codimension-two point
+  bool normal_forms = true;
+};
+
+// From a point (x, p) near a fold or period-doubling point of F: first corrected in (x, p1) at fixed p2,
+// then continued in both directions. Throws std::invalid_argument if `type` is Neimark-Sacker (not yet).
+BifurcationCurve continue_bifurcation_curve(TwoParameterMap& F, NormalFormType type, const Eigen::VectorXd& x,
+                                            const Eigen::Vector2d& p, const CurveOptions& options = {});
+
+}  // namespace stridemap

@@ -1,0 +1,232 @@
+// Two-parameter bifurcation curves and normal forms on maps with closed forms.
+//   Henon map (x, y) -> (1 - a x^2 + y, b x): folds on a = -(1 - b)^2 / 4, period doublings on
+//   a = 3 (1 - b)^2 / 4; det F_x = -b, so the other multiplier is -b on the fold curve (1:1 resonance
+//   at b = -1, a = -1) and b on the flip curve (1:2 resonance at b = -1, a = 3).
+//   Normal forms: maps whose centre-manifold reduction is known by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "stridemap/continuation/bifurcation_curve.hpp"
+#include "stridemap/continuation/normal_forms.hpp"
+#include "stridemap/continuation/branch_switching.hpp"
+#include "stridemap/continuation/continuation.hpp"
+#include "stridemap/fixedpoint/fixed_point.hpp"
+
+using namespace stridemap;
+using Eigen::MatrixXd;
+using Eigen::Vector2d;
+using Eigen::VectorXd;
+
+namespace {
+
+FunctionMap2 henon() {  // p = (a, b)
+  return FunctionMap2(
+      2, {"a", "b"},
+      [](const VectorXd& x, const Vector2d& p) {
+        VectorXd f(2);
+        f << 1.0 - p[0] * x[0] * x[0] + x[1], p[1] * x[0];
+        return f;
+      },
+      [](const VectorXd& x, const Vector2d& p) {
+        MatrixXd J(2, 2);
+        J << -2.0 * p[0] * x[0], 1.0, p[1], 0.0;
+        return J;
+      });
+}
+
+const Codim2Point* find(const BifurcationCurve& c, const std::string& type) {
+  for (const Codim2Point& q : c.codim2)
+    if (q.type == type) return &q;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(BifurcationCurve, HenonFoldCurveIsTheClosedFormWithItsResonance) {
+  FunctionMap2 F = henon();
+  CurveOptions o;
+  o.p_min = Vector2d(-10, -1.5);
+  o.p_max = Vector2d(10, 0.5);
+  VectorXd x(2);
+  x << 2.0, 0.0;  // the fold at b = 0: a = -1/4, x = (b - 1) / (2 a)
+  const BifurcationCurve c = continue_bifurcation_curve(F, NormalFormType::kFold, x, Vector2d(-0.2, 0.0), o);
+  ASSERT_GT(c.points.size(), 10u);
+  EXPECT_EQ(c.end_backward, "parameter_bound");
+  EXPECT_EQ(c.end_forward, "parameter_bound");
+  double b_lo = 1, b_hi = -1;
+  for (const CurvePoint& q : c.points) {
+    const double a = q.p[0], b = q.p[1];
+    EXPECT_NEAR(a, -(1 - b) * (1 - b) / 4, 1e-10) << "b = " << b;
+    b_lo = std::min(b_lo, b);
+    b_hi = std::max(b_hi, b);
+    EXPECT_TRUE(q.normal_form.ok);
+  }
+  EXPECT_LT(b_lo, -1.4);
+  EXPECT_GT(b_hi, 0.4);
+  const Codim2Point* r = find(c, "resonance_1_1");
+  ASSERT_NE(r, nullptr);
+  EXPECT_NEAR(r->at.p[1], -1.0, 1e-8);
+  EXPECT_NEAR(r->at.p[0], -1.0, 1e-8);
+  for (const auto& m : r->at.multipliers) EXPECT_NEAR(std::abs(m - 1.0), 0.0, 1e-4);  // a double multiplier 1
+}
+
+TEST(BifurcationCurve, HenonFlipCurveIsTheClosedFormWithItsResonance) {
+  FunctionMap2 F = henon();
+  CurveOptions o;
+  o.p_min = Vector2d(-10, -1.5);
+  o.p_max = Vector2d(10, 0.5);
+  VectorXd x(2);
+  x << 2.0 / 3.0, 0.0;  // the flip at b = 0: a = 3/4, x = (1 - b) / (2 a)
+  const BifurcationCurve c = continue_bifurcation_curve(F, NormalFormType::kPeriodDoubling, x, Vector2d(0.7, 0.0), o);
+  ASSERT_GT(c.points.size(), 10u);
+  for (const CurvePoint& q : c.points) EXPECT_NEAR(q.p[0], 3 * (1 - q.p[1]) * (1 - q.p[1]) / 4, 1e-10);
+  const Codim2Point* r = find(c, "resonance_1_2");
+  ASSERT_NE(r, nullptr);
+  EXPECT_NEAR(r->at.p[1], -1.0, 1e-8);
+  EXPECT_NEAR(r->at.p[0], 3.0, 1e-8);
+  EXPECT_EQ(find(c, "fold_flip"), nullptr);  // at b = 1 only, where the fixed point has gone to infinity
+}
+
+TEST(NormalForms, FoldCoefficientOfAKnownMap) {
+  // x -> x + p1 + 0.7 x^2 + x y, y -> 0.4 y + x^2: at the origin (p1 = 0) v = w = e1, B(v, v) = (1.4, 2)
+  FunctionMap2 F(2, {"p1", "p2"}, [](const VectorXd& x, const Vector2d& p) {
+    VectorXd f(2);
+    f << x[0] + p[0] + 0.7 * x[0] * x[0] + x[0] * x[1], 0.4 * x[1] + x[0] * x[0];
+    return f;
+  });
+  const NormalForm nf = normal_form(F, VectorXd::Zero(2), Vector2d(0, 0), NormalFormType::kFold, 1e-3);
+  ASSERT_TRUE(nf.ok) << nf.detail;
+  EXPECT_NEAR(nf.coefficient, 0.7, 1e-6);
+  EXPECT_LT(nf.accuracy, 1e-6);
+}
+
+TEST(NormalForms, FlipCoefficientIncludesTheCentreManifoldsCurvature) {
+  // x -> -x + x y + 0.3 x^3, y -> 0.5 y + x^2: the centre manifold y = 2 x^2 + ..., so the reduced map is
+  // eta -> -eta + (2 + 0.3) eta^3: c = 2.3 (supercritical)
+  FunctionMap2 F(2, {"p1", "p2"}, [](const VectorXd& x, const Vector2d&) {
+    VectorXd f(2);
+    f << -x[0] + x[0] * x[1] + 0.3 * x[0] * x[0] * x[0], 0.5 * x[1] + x[0] * x[0];
+    return f;
+  });
+  const NormalForm nf = normal_form(F, VectorXd::Zero(2), Vector2d(0, 0), NormalFormType::kPeriodDoubling, 1e-3);
+  ASSERT_TRUE(nf.ok) << nf.detail;
+  EXPECT_NEAR(nf.coefficient, 2.3, 1e-5);
+  EXPECT_EQ(nf.criticality, "supercritical");
+}
+
+TEST(NormalForms, NeimarkSackerLyapunovCoefficientOfTheNormalForm) {
+  // z -> e^{i theta} z (1 + d1 |z|^2), z = x1 + i x2, d1 = -0.3 + 0.2 i. With |q| = 1 (q = (1, -i) / sqrt 2)
+  // the coordinate of x = w q + conj(w q) is w = z / sqrt 2, so d = Re(2 d1) = -0.6 (supercritical).
+  const double theta = 1.0, dr = -0.3, di = 0.2;
+  FunctionMap2 F(2, {"p1", "p2"}, [=](const VectorXd& x, const Vector2d&) {
+    const double r2 = x.squaredNorm();
+    const double u = x[0] + r2 * (dr * x[0] - di * x[1]), v = x[1] + r2 * (dr * x[1] + di * x[0]);
+    VectorXd f(2);
+    f << std::cos(theta) * u - std::sin(theta) * v, std::sin(theta) * u + std::cos(theta) * v;
+    return f;
+  });
+  const NormalForm nf = normal_form(F, VectorXd::Zero(2), Vector2d(0, 0), NormalFormType::kNeimarkSacker, 1e-3);
+  ASSERT_TRUE(nf.ok) << nf.detail;
+  EXPECT_NEAR(nf.coefficient, -0.6, 1e-5);
+  EXPECT_NEAR(nf.theta, theta, 1e-12);
+  EXPECT_EQ(nf.criticality, "supercritical");
+}
+
+TEST(NormalForms, HenonFlipCriticalityPredictsThePeriodTwoOrbitsStability) {
+  // b = 0.3: the flip at a0 = 3 (1 - b)^2 / 4. Beyond it the period-2 orbit is x1 + x2 = (1 - b) / a,
+  // x1 x2 = (1 - b)^2 / a^2 - 1 / a, y1 = b x2: stable exactly when c > 0 (supercritical).
+  FunctionMap2 F = henon();
+  const double b = 0.3, a0 = 3 * (1 - b) * (1 - b) / 4;
+  VectorXd x(2);
+  x << (1 - b) / (2 * a0), b * (1 - b) / (2 * a0);
+  const NormalForm nf = normal_form(F, x, Vector2d(a0, b), NormalFormType::kPeriodDoubling);
+  ASSERT_TRUE(nf.ok);
+  EXPECT_LT(nf.accuracy, 1e-6 * std::abs(nf.coefficient));
+  const double a = a0 + 1e-3, s = (1 - b) / a, P = (1 - b) * (1 - b) / (a * a) - 1 / a;
+  const double x1 = 0.5 * (s + std::sqrt(s * s - 4 * P)), x2 = s - x1;
+  VectorXd z1(2), z2(2);
+  z1 << x1, b * x2;
+  z2 << x2, b * x1;
+  const TwoParameterEvaluation e1 = F.evaluate(z1, Vector2d(a, b), true), e2 = F.evaluate(z2, Vector2d(a, b), true);
+  ASSERT_LT((e1.value - z2).norm(), 1e-12);  // the closed form is the period-2 orbit
+  ASSERT_LT((e2.value - z1).norm(), 1e-12);
+  const MatrixXd J = e2.F_x * e1.F_x;
+  const double rho = Eigen::EigenSolver<MatrixXd>(J).eigenvalues().cwiseAbs().maxCoeff();
+  EXPECT_EQ(nf.coefficient > 0, rho < 1.0) << "c = " << nf.coefficient << ", period-2 spectral radius " << rho;
+}
+
+namespace {
+
+Config compass_config(double slope, double hip_mass) {
+  Config c = Config::from_yaml_text("model: {type: compass_gait}\ninitial: {q: [-0.271, 0.542], qd: [1.092, -0.715]}");
+  c.set_value("ground.slope", slope);
+  c.set_value("model.hip_mass", hip_mass);
+  return c;
+}
+
+// The first period doubling in ground.slope from the 3-degree gait at this hip mass (continuation.hpp).
+const Bifurcation first_doubling(double hip_mass, Branch* branch) {
+  std::unique_ptr<ReturnMap> map = make_return_map(compass_config(0.0523598775598, hip_mass));
+  const FixedPointResult r = find_fixed_point(*map, map->initial_state());
+  EXPECT_TRUE(r.converged) << r.reason;
+  ReturnMapFamily family(*map, "ground.slope");
+  ContinuationOptions o;
+  o.target = 0.09;
+  o.ds = 0.02;
+  o.ds_max = 0.1;
+  o.newton.tolerance = 1e-11;
+  o.locate_tolerance = 1e-10;
+  *branch = isol_to_branch(family, r.x, 0.0523598775598, o);
+  for (const Bifurcation& b : branch->bifurcations)
+    if (b.type == BifurcationType::kPeriodDoubling) return b;
+  ADD_FAILURE() << "no period doubling at hip mass " << hip_mass << ": " << branch_summary(*branch);
+  return {};
+}
+
+}  // namespace
+
+TEST(BifurcationCurveWalker, CompassGaitFlipCurveInSlopeAndHipMassMeetsTheOneParameterDoublings) {
+  Branch br;
+  const Bifurcation pd = first_doubling(10.0, &br);
+  ReturnMapFamily2 F(make_return_map(compass_config(pd.p, 10.0)), {"ground.slope", "model.hip_mass"});
+  CurveOptions o;
+  o.scale = Vector2d(0.01, 1.0);
+  o.ds = 0.5;
+  o.ds_max = 1.0;
+  o.max_points = 4;
+  o.tolerance = 1e-10;
+  o.p_min = Vector2d(0.0, 8.0);
+  o.p_max = Vector2d(0.2, 12.0);
+  const BifurcationCurve c = continue_bifurcation_curve(F, NormalFormType::kPeriodDoubling, pd.x, Vector2d(pd.p, 10.0), o);
+  ASSERT_GE(c.points.size(), 5u) << c.end_backward << " / " << c.end_forward;
+  for (const CurvePoint& q : c.points) {
+    double most_negative = 1e300;
+    for (const auto& m : q.multipliers)
+      if (std::abs(m.imag()) < 1e-9) most_negative = std::min(most_negative, m.real());
+    EXPECT_NEAR(most_negative, -1.0, 1e-7) << "slope " << q.p[0] << ", hip mass " << q.p[1];
+  }
+  // a point of the curve away from the start is where one-parameter continuation at its hip mass doubles
+  const CurvePoint& far = c.points.front();
+  ASSERT_GT(std::abs(far.p[1] - 10.0), 0.3);
+  Branch br2;
+  const Bifurcation pd2 = first_doubling(far.p[1], &br2);
+  EXPECT_NEAR(pd2.p, far.p[0], 1e-7) << "hip mass " << far.p[1];
+  // the flip's criticality and the period-2 branch born there (branch_switching.hpp) agree
+  const CurvePoint& mid = c.points[c.points.size() / 2];
+  ASSERT_TRUE(mid.normal_form.ok) << mid.normal_form.detail;
+  std::unique_ptr<ReturnMap> map = make_return_map(compass_config(0.0523598775598, 10.0));
+  ReturnMapFamily family(*map, "ground.slope");
+  ContinuationOptions po;
+  po.target = 0.09;
+  po.ds = 0.01;
+  po.max_points = 4;
+  const Branch twice = pd_to_doubled_branch(*family.doubled(), pd, po);
+  ASSERT_GE(twice.points.size(), 3u) << branch_summary(twice);
+  EXPECT_EQ(mid.normal_form.coefficient > 0, twice.points[2].floquet.stable)
+      << "c = " << mid.normal_form.coefficient << " +- " << mid.normal_form.accuracy;
+  std::printf("compass gait flip curve: %zu points, hip mass %.3f..%.3f, slope %.6f..%.6f; c = %.6g +- %.1g (%s)\n",
+              c.points.size(), c.points.front().p[1], c.points.back().p[1], c.points.front().p[0],
+              c.points.back().p[0], mid.normal_form.coefficient, mid.normal_form.accuracy,
+              mid.normal_form.criticality.c_str());
+}
