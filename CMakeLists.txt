@@ -61,6 +61,8 @@ add_library(stridemap
   src/fixedpoint/design.cpp
   src/floquet/floquet.cpp
   src/report/stability_report.cpp
+  src/report/walk_report.cpp
+  src/report/design_report.cpp
   src/parallel/hash.cpp
   src/parallel/seeds.cpp
   src/parallel/work_list.cpp
@@ -79,12 +81,14 @@ add_library(stridemap
   src/robustness/mfpt/sampled_chain.cpp
   src/robustness/mfpt/chain_solve.cpp
   src/robustness/along.cpp
+  src/robustness/robustness_run.cpp
   src/diagrams/diagrams.cpp
   src/diagrams/bifurcation_curves.cpp
   src/continuation/parametric_map.cpp
   src/continuation/branch.cpp
   src/continuation/continuation.cpp
   src/continuation/branch_switching.cpp
+  src/continuation/branch_run.cpp
 )
 add_library(stridemap::stridemap ALIAS stridemap)
 target_include_directories(stridemap PUBLIC

@@ -3,7 +3,8 @@
 // period doubling (--switch-pd).
 //
 // Rhythm: validate every input (key, range of --from/--to, --step, an --out directory holding another
-// command's branch) -> find the starting cycle -> continue -> write -> report. Nothing is written before
+// command's branch) -> find the starting cycle -> continue -> write -> report (the run itself:
+// continuation/branch_run.hpp). Nothing is written before
 // the input is validated. With --out DIR the branch is checkpointed to DIR/branch.json while it grows;
 // running the same command again (same key, from, to, step, --switch-pd and config text) resumes from
 // the last stored point and gives the same branch as an uninterrupted run. Ctrl-C stops after the
@@ -20,9 +21,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "stridemap/continuation/branch_switching.hpp"
-#include "stridemap/continuation/continuation.hpp"
-#include "stridemap/fixedpoint/limit_cycle.hpp"
+#include "stridemap/continuation/branch_run.hpp"
 #include "stridemap/parallel/hash.hpp"
 
 namespace stridemap::cli {
@@ -84,38 +83,6 @@ std::string branch_csv(const Branch& b) {
   return o.str();
 }
 
-// The compact JSON of a branch for stdout: per point the figures of branch.csv.
-json branch_report_json(const Branch& b) {
-  json j;
-  j["parameter"] = b.parameter;
-  j["period"] = b.iterates;
-  j["coordinates"] = b.coordinates;
-  j["end"] = branch_end_name(b.end);
-  j["end_outcome"] = b.end_outcome;
-  j["end_detail"] = b.end_detail;
-  j["corrections"] = b.corrections;
-  j["map_evaluations"] = b.map_evaluations;
-  j["bifurcations"] = json::array();
-  for (const Bifurcation& f : b.bifurcations) j["bifurcations"].push_back(bifurcation_to_json(f));
-  j["points"] = json::array();
-  for (const BranchPoint& p : b.points) {
-    json q;
-    q["param"] = p.p;
-    q["x"] = vec_json(p.x);
-    q["period"] = std::isfinite(p.period) ? json(p.period) : json(nullptr);
-    q["step_length"] = std::isfinite(p.step_length) ? json(p.step_length) : json(nullptr);
-    q["spectral_radius"] = p.floquet.spectral_radius;
-    q["stable"] = p.floquet.stable;
-    q["events"] = p.events;
-    q["label"] = p.label;
-    json m = json::array();
-    for (const Multiplier& z : p.floquet.multipliers) m.push_back({z.value.real(), z.value.imag()});
-    q["multipliers"] = m;
-    j["points"].push_back(q);
-  }
-  return j;
-}
-
 struct Output {
   std::string dir;
   json fingerprint;
@@ -168,37 +135,21 @@ bool load_stored(const Output& out, const std::string& name, Branch& b) {
   return true;
 }
 
-bool resumable(const Branch& b, long max_points) {
-  return b.end == BranchEnd::kInterrupted || b.end == BranchEnd::kRunning ||
-         (b.end == BranchEnd::kMaxPoints && static_cast<long>(b.points.size()) < max_points);
-}
-
 }  // namespace
 
 int run_continue(const CommonOptions& o, const std::string& key, double from, double to, long max_points,
                  const std::string& out_dir, double step, bool switch_pd) {
   // ---- validate the input: nothing is computed or written before this is done
-  try {
-    check_continuation_key(key);
-  } catch (const ConfigError& e) {
-    throw ConfigError(std::string("--param: ") + e.what());
-  }
-  Config c = load_config(o);
-  const ParamSpec* spec = find_parameter(key);
-  auto in_range = [&](const std::string& option, double v) {
-    if (!std::isfinite(v) || v < spec->min || v > spec->max)
-      throw ConfigError(option + ": " + key + " = " + g12(v) + " is outside its range [" + g12(spec->min) + ", " +
-                        g12(spec->max) + "]");
-  };
-  if (!std::isnan(from)) {
-    in_range("--from", from);
-    c.set_value(key, from);
-  }
-  in_range("--to", to);
-  const double p0 = c.number(key);
-  if (to == p0) throw ConfigError("--to: equals the starting value " + key + " = " + g12(p0) + "; nothing to continue");
-  if (!(step > 0.0) || !std::isfinite(step)) throw ConfigError("--step: must be a positive number");
-  if (max_points < 2) throw ConfigError("--max-points: must be at least 2");
+  BranchRunOptions ro;
+  ro.key = key;
+  ro.from = from;
+  ro.to = to;
+  ro.max_points = max_points;
+  ro.step = step;
+  ro.switch_pd = switch_pd;
+  BranchRun run(load_config(o), ro);
+  const double p0 = run.start_value();
+  const ReturnMap* map = &run.map();
 
   Output out;
   out.dir = out_dir;
@@ -211,34 +162,12 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
   const bool have1 = load_stored(out, "branch", stored1);
   const bool have2 = have1 && switch_pd && load_stored(out, "branch_period2", stored2);
 
-  std::unique_ptr<ReturnMap> map = make_return_map(c);
-  ReturnMapFamily family(*map, key);
-  ContinuationOptions opt;
-  opt.target = to;
-  opt.parameter_scale = std::abs(to - p0);  // the whole range counts 1 in the arclength, whatever the key's units
-  opt.ds = step;
-  opt.ds_max = 10.0 * step;
-  opt.ds_min = 1e-6 * step;
-  opt.p_min = spec->min;
-  opt.p_max = spec->max;
-  opt.max_points = static_cast<int>(std::min<long>(max_points, 1000000));
-
   // ---- the starting cycle
-  Eigen::VectorXd x0;
-  if (!have1) {
-    LimitCycleOptions lo;
-    lo.simulation_iterations = 20;
-    const FixedPointResult r = find_limit_cycle(*map, {initial_state_guess(*map)}, lo).fixed_point;
-    if (!r.converged) {
-      std::cerr << "stridemap continue: no limit cycle at " << key << " = " << g12(p0)
-                << " to start from (from the initial state and after 20 map iterations): " << r.reason << "\n";
-      return 1;
-    }
-    x0 = r.x;
-    const ParametricEvaluation ev = family.evaluate(x0, p0, true);
-    if (ev.ok && ev.F_p.cwiseAbs().maxCoeff() == 0.0)
-      throw ConfigError("--param " + key + ": does not affect the " + map->model_type() +
-                        " model (the return map does not change with it)");
+  std::string no_start;
+  if (!have1 && !run.find_start(&no_start)) {
+    std::cerr << "stridemap continue: no limit cycle at " << key << " = " << g12(p0)
+              << " to start from (from the initial state and after 20 map iterations): " << no_start << "\n";
+    return 1;
   }
   prepare_output(out.dir);
 
@@ -246,9 +175,11 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
   const bool progress = isatty(STDERR_FILENO) != 0;
   const auto t_start = std::chrono::steady_clock::now();
   auto last_write = t_start;
-  std::string phase = "branch";
-  size_t reported_bifurcations = 0;
-  opt.on_point = [&](const Branch& b) {
+  std::string last_phase = "branch";
+  size_t reported_bifurcations = have1 ? stored1.bifurcations.size() : 0;
+  auto on_point = [&](const std::string& phase, const Branch& b) {
+    if (phase != last_phase) reported_bifurcations = have2 ? stored2.bifurcations.size() : 0;
+    last_phase = phase;
     if (progress) {
       const BranchPoint& p = b.points.back();
       char buf[200];
@@ -270,61 +201,18 @@ int run_continue(const CommonOptions& o, const std::string& key, double from, do
   };
   g_interrupted = 0;
   auto previous = std::signal(SIGINT, on_sigint);
-
-  bool resumed = false;
-  Branch br1;
-  if (have1) {
-    resumed = resumable(stored1, max_points);
-    reported_bifurcations = stored1.bifurcations.size();
-    br1 = resumed ? extend_branch(family, stored1, opt) : stored1;
-  } else {
-    br1 = isol_to_branch(family, x0, p0, opt);
-  }
-
-  Branch br2;
-  bool has2 = false;
-  const Bifurcation* pd = nullptr;
-  for (const Bifurcation& f : br1.bifurcations)
-    if (f.type == BifurcationType::kPeriodDoubling) {
-      pd = &f;
-      break;
-    }
-  std::unique_ptr<ParametricMap> doubled;
-  if (switch_pd && pd && br1.end != BranchEnd::kInterrupted) {
-    doubled = family.doubled();
-    phase = "branch_period2";
-    ContinuationOptions opt2 = opt;
-    opt2.ds = 0.5 * step;  // the period-2 branch leaves the switch point along the eigenvector
-    reported_bifurcations = have2 ? stored2.bifurcations.size() : 0;
-    if (have2) {
-      const bool again = resumable(stored2, max_points);
-      resumed = resumed || again;
-      br2 = again ? extend_branch(*doubled, stored2, opt2) : stored2;
-    } else {
-      br2 = pd_to_doubled_branch(*doubled, *pd, opt2);
-    }
-    has2 = true;
-  }
+  const BranchRunResult result = run.run(have1 ? &stored1 : nullptr, have2 ? &stored2 : nullptr, on_point);
   std::signal(SIGINT, previous);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  const bool interrupted = br1.end == BranchEnd::kInterrupted || (has2 && br2.end == BranchEnd::kInterrupted);
+  const Branch& br1 = result.branch;
+  const Branch& br2 = result.period2;
+  const bool has2 = result.has_period2, resumed = result.resumed, interrupted = result.interrupted();
+  const bool pd = result.period_doubling;
 
   // ---- write and report
   if (!out.dir.empty()) out.finish(br1, has2 ? &br2 : nullptr);
   if (o.json) {
-    json j;
-    j["config"] = o.config_path;
-    j["model"] = map->model_type();
-    j["map"] = map->kind();
-    j["parameter"] = key;
-    j["from"] = p0;
-    j["to"] = to;
-    j["resumed"] = resumed;
-    j["seconds"] = seconds;
-    j["branch"] = branch_report_json(br1);
-    j["period2"] = has2 ? branch_report_json(br2) : json(nullptr);
-    if (switch_pd && !pd) j["period2_note"] = "no period doubling on the branch (yet): nothing to switch to";
-    std::cout << j.dump(2) << "\n";
+    std::cout << branch_run_json(run, result, o.config_path, seconds).dump(2) << "\n";
   } else {
     std::cout << "stridemap continue: " << o.config_path << " (" << map->model_type() << ", " << map->kind()
               << " map) in " << key << " from " << g12(p0) << " to " << g12(to) << (resumed ? " (resumed)" : "")

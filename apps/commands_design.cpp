@@ -1,11 +1,10 @@
 // `stridemap design`: recover unstated parameters by solving for a limit cycle with given features,
-// then report the stability of the designed gait.
+// then report the stability of the designed gait (report/design_report.hpp).
 #include <iostream>
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "stridemap/fixedpoint/design.hpp"
-#include "stridemap/report/stability_report.hpp"
+#include "stridemap/report/design_report.hpp"
 
 namespace stridemap::cli {
 
@@ -32,34 +31,9 @@ int run_design(const CommonOptions& o, const std::string& free_s, const std::str
     d.value = parse_vector("--target " + d.feature, t.substr(eq + 1), 1)[0];
     targets.push_back(d);
   }
-  if (keys.empty()) throw ConfigError("--free: name at least one config key");
-  std::unique_ptr<ReturnMap> map = make_return_map(c);
-  Eigen::VectorXd guess = map->initial_state();
-  if (guess_by_sim) guess = guess_by_iteration(*map, guess, 20);
-  const DesignResult r = design_gait(*map, guess, keys, targets);
-  json j;
-  j["converged"] = r.converged;
-  j["reason"] = r.reason;
-  j["iterations"] = r.iterations;
-  j["residual"] = r.residual;
-  json p = json::object();
-  for (size_t i = 0; i < keys.size(); ++i) p[keys[i]] = r.parameters[i];
-  j["parameters"] = p;
-  j["fixed_point"] = vec_json(r.x);
-  json a = json::object();
-  for (const auto& [f, v] : r.achieved) a[f] = v;
-  j["achieved"] = a;
-  if (r.converged) {
-    // the stability of the designed gait, starting from the designed cycle
-    Config c2 = c;
-    for (size_t i = 0; i < keys.size(); ++i) c2.set_value(keys[i], r.parameters[i]);
-    const int nq = map->dim() / 2;
-    c2.set_value("initial.q", std::vector<double>(r.x.data(), r.x.data() + nq));
-    c2.set_value("initial.qd", std::vector<double>(r.x.data() + nq, r.x.data() + 2 * nq));
-    std::unique_ptr<ReturnMap> m2 = make_return_map(c2);
-    const StabilityAnalysis s = analyze_stability(*m2, AnalyzeOptions{});
-    j["stability"] = report_json(*m2, s);
-  }
+  const DesignReport d = design_report(c, keys, targets, guess_by_sim);
+  const DesignResult& r = d.result;
+  const json& j = d.json;
   if (o.json) {
     std::cout << j.dump(2) << "\n";
     return r.converged ? 0 : 1;

@@ -168,16 +168,8 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
   const Config c = load_config(o);
   const GridAxis ax = parse_grid_axis("--x", xs), ay = parse_grid_axis("--y", ys);
   // one key on both axes would set it twice per cell, y overriding x
-  if (ax.key == ay.key) throw ConfigError("--y: " + ay.key + " is also the key of --x; the axes need two keys");
+  check_stability_map_axes(ax, ay, boundaries);
   if (want_plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
-  if (boundaries) {  // the curves continue in the x key: checked before the grid is computed
-    try {
-      check_continuation_key(ax.key);
-    } catch (const ConfigError& e) {
-      throw ConfigError(std::string("--boundaries: --x ") + e.what());
-    }
-    if (ax.n < 2 || ax.from == ax.to) throw ConfigError("--boundaries: --x needs FROM != TO and N >= 2");
-  }
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min(threads, std::max(ax.n, ay.n));  // the map parallelises over columns, the boundaries over rows
   prepare_output(out_dir);

@@ -17,6 +17,7 @@
 #include "stridemap/robustness/disturbance.hpp"
 #include "stridemap/robustness/measure.hpp"
 #include "stridemap/robustness/measures.hpp"
+#include "stridemap/robustness/robustness_run.hpp"
 
 namespace stridemap::cli {
 
@@ -160,13 +161,9 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
   Config config = load_config(o);
   if (!along.empty()) apply_along(config, along);
   if (plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
-  build_scenario(config);     // model checks first: bad input fails before anything is written
-  disturbance_spec(config);
-  const AlongSpec along_keys = along_spec(config);
+  const std::string mode = robustness_mode(config, !compare.empty());  // before anything is written
   std::vector<std::pair<std::string, Config>> configs;
   if (!compare.empty()) {
-    if (along_keys.active())
-      throw ConfigError("--compare: not together with --along (robustness.along.key); run them apart");
     configs.emplace_back(o.config_path, config);
     for (const std::string& path : compare) {
       CommonOptions other = o;
@@ -183,41 +180,24 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
   if (mpi.size > 1) sweep.merge = [&mpi](std::vector<json>& records) { mpi.allgather(records); };
   sweep.progress = mpi.rank == 0 && isatty(STDERR_FILENO) != 0;
   if (!out_dir.empty()) sweep.journal = out_dir + "/" + measure;
-  const std::string mode = along_keys.active() ? "along" : !compare.empty() ? "compare" : "";
-  MeasureResult r;
-  MeasureTable table;
+  RobustnessRun run;
   try {
-    if (mode == "along") {
-      table = run_along(measure, config, sweep);
-    } else if (mode == "compare") {
-      table = run_compare(measure, configs, sweep);
-    } else {
-      r = run_measure(measure, config, sweep);
-    }
+    run = run_robustness(measure, mode, config, configs, sweep);
   } catch (const ConfigError&) {
     throw;  // the same on every rank
   } catch (...) {
     mpi.abort();
     throw;
   }
-  const bool complete = mode.empty() ? r.complete : table.complete;
+  const MeasureResult& r = run.result;
+  const MeasureTable& table = run.table;
+  const bool complete = run.complete();
   if (mpi.rank != 0) return complete ? 0 : 1;
   if (!out_dir.empty())
     std::fprintf(stderr, "stridemap robustness: %ld samples computed, %ld resumed from the journal\n",
                  mode.empty() ? r.computed : table.computed, mode.empty() ? r.resumed : table.resumed);
-  json j;
-  j["measure"] = measure;
-  j["config"] = o.config_path;
-  j["complete"] = complete;
+  const json j = robustness_json(run, o.config_path);
   std::vector<std::string> written;
-  if (mode.empty()) {
-    j["summary"] = r.summary;
-    j["records"] = r.records;
-  } else {
-    j[mode] = table.summary;
-    j["columns"] = table.columns;
-    j["rows"] = table.rows;
-  }
   if (!out_dir.empty() && complete) {
     ensure_directory(out_dir);
     const std::string base = out_dir + "/" + measure + (mode.empty() ? "" : "_" + mode);
@@ -235,7 +215,7 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
   } else {
     if (mode == "along") {
       print_table(table, {"param", "status", "cycle", "cycle_spectral_radius"},
-                  ("along " + along_keys.key).c_str());
+                  ("along " + along_spec(config).key).c_str());
     } else if (mode == "compare") {
       print_table(table, {"config", "status", "reference", "spectral_radius", "stable"}, "side by side");
     } else {

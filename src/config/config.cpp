@@ -14,11 +14,11 @@
 
 namespace stridemap {
 
-namespace {
-
 std::string unknown_key_message(const std::string& key) {
   return "unknown config key '" + key + "' (did you mean '" + nearest_parameter(key) + "'?)";
 }
+
+namespace {
 
 double parse_number(const std::string& key, const YAML::Node& n) {
   if (!n.IsScalar()) throw ConfigError(key + ": expected a number");
@@ -231,15 +231,18 @@ Config Config::from_file(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   Config c = from_yaml_text(ss.str(), path);
-  // An empty file (or one of comments only) would otherwise silently run the default walker.
+  c.check_required();
+  return c;
+}
+
+void Config::check_required() const {
   for (const ParamSpec& p : parameter_table())
-    if (p.required && !c.has(p.key)) {
+    if (p.required && !has(p.key)) {
       std::string choices;
       for (size_t i = 0; i < p.choices.size(); ++i) choices += (i ? " | " : "") + p.choices[i];
-      throw ConfigError(p.key + ": required, and config file '" + path + "' does not set it" +
+      throw ConfigError(p.key + ": required, and config file '" + origin_ + "' does not set it" +
                         (choices.empty() ? "" : " (" + choices + ")"));
     }
-  return c;
 }
 
 void Config::set(const std::string& assignment) {

@@ -8,6 +8,7 @@
 #include <functional>
 #include <sstream>
 
+#include "stridemap/continuation/parametric_map.hpp"
 #include "stridemap/fixedpoint/limit_cycle.hpp"
 #include "stridemap/floquet/floquet.hpp"
 #include "stridemap/parallel/work_list.hpp"
@@ -93,6 +94,17 @@ std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitD
     if (progress) progress(i + 1, opt.n);
   }
   return out;
+}
+
+void check_stability_map_axes(const GridAxis& ax, const GridAxis& ay, bool boundaries) {
+  if (ax.key == ay.key) throw ConfigError("--y: " + ay.key + " is also the key of --x; the axes need two keys");
+  if (!boundaries) return;
+  try {
+    check_continuation_key(ax.key);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("--boundaries: --x ") + e.what());
+  }
+  if (ax.n < 2 || ax.from == ax.to) throw ConfigError("--boundaries: --x needs FROM != TO and N >= 2");
 }
 
 GridAxis parse_grid_axis(const std::string& option, const std::string& text) {

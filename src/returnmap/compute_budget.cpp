@@ -9,7 +9,9 @@ namespace stridemap {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-const Clock::time_point kStart = Clock::now();  // process start (static initialisation)
+// process start (static initialisation), or the start of the run (restart_compute_budget)
+std::atomic<Clock::rep> g_start{Clock::now().time_since_epoch().count()};
+std::atomic<bool> g_cancel{false};
 std::atomic<long> g_used{0};
 std::atomic<long> g_max_evaluations{ComputeBudget{}.map_evaluations};
 std::atomic<double> g_wall_time{ComputeBudget{}.wall_time};
@@ -47,13 +49,15 @@ void set_compute_budget(const ComputeBudget& budget) {
 }
 
 void charge_map_evaluation() {
+  check_cancellation();
   const long used = g_used.fetch_add(1, std::memory_order_relaxed) + 1;
   const long max_evaluations = g_max_evaluations.load(std::memory_order_relaxed);
   if (used > max_evaluations)
     throw BudgetExhausted("budget_exhausted: " + std::to_string(max_evaluations) +
                           " return-map evaluations made (budget.map_evaluations); raise it with --set "
                           "budget.map_evaluations=N");
-  const double elapsed = std::chrono::duration<double>(Clock::now() - kStart).count();
+  const Clock::time_point start{Clock::duration{g_start.load(std::memory_order_relaxed)}};
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   const double wall_time = g_wall_time.load(std::memory_order_relaxed);
   if (elapsed > wall_time)
     throw BudgetExhausted("budget_exhausted: wall time " + number_text(wall_time) +
@@ -62,5 +66,17 @@ void charge_map_evaluation() {
 }
 
 long map_evaluations_used() { return g_used.load(std::memory_order_relaxed); }
+
+void restart_compute_budget() {
+  g_used.store(0, std::memory_order_relaxed);
+  g_start.store(Clock::now().time_since_epoch().count(), std::memory_order_relaxed);
+  g_cancel.store(false, std::memory_order_relaxed);
+}
+
+void request_cancellation() { g_cancel.store(true, std::memory_order_relaxed); }
+
+void check_cancellation() {
+  if (g_cancel.load(std::memory_order_relaxed)) throw Cancelled();
+}
 
 }  // namespace stridemap

@@ -7,6 +7,7 @@
 #include "stridemap/fixedpoint/limit_cycle.hpp"
 #include "stridemap/floquet/floquet.hpp"
 #include "stridemap/hybrid/simulator.hpp"
+#include "stridemap/returnmap/compute_budget.hpp"
 #include "stridemap/returnmap/step_summary.hpp"
 
 namespace stridemap {
@@ -53,6 +54,7 @@ WalkOutcome DisturbedWalker::walk(const Eigen::VectorXd& x0, int side0, long n, 
   int side = side0;
   const bool biped = model_type() == "biped3d";
   for (long k = 0; k < n; ++k) {
+    check_cancellation();  // a walk evaluates no map: Ctrl-C in the Python module is checked per step
     const StepDisturbance* d = disturbance ? disturbance(k) : nullptr;
     const StepSummary s = step(x, side, d);
     const bool go_on = on_step ? on_step(k, s) : true;

@@ -36,6 +36,8 @@ struct ParamSpec {
 const std::vector<ParamSpec>& parameter_table();
 const ParamSpec* find_parameter(const std::string& key);
 std::string nearest_parameter(const std::string& key);
+// "unknown config key 'KEY' (did you mean 'NEAREST'?)"
+std::string unknown_key_message(const std::string& key);
 std::string parameter_table_markdown();
 
 using ConfigValue = std::variant<double, std::string, std::vector<double>, std::vector<std::string>>;
@@ -45,6 +47,9 @@ class Config {
   // Loads a YAML file (nested maps are flattened to dotted keys) and validates every key.
   static Config from_file(const std::string& path);
   static Config from_yaml_text(const std::string& text, const std::string& origin = "<text>");
+  // ConfigError naming the first required key (ParamSpec::required) not set; from_file checks it, so
+  // that an empty file does not silently run the default walker.
+  void check_required() const;
   // Applies an override "KEY=VALUE" (VALUE parsed as YAML: 0.02, [1, 2], bdf).
   void set(const std::string& assignment);
   void set_value(const std::string& key, const ConfigValue& v);

@@ -62,6 +62,11 @@ constexpr int kMaxGridPoints = 10000;
 // KEY:FROM:TO:N, each field parsed completely: FROM, TO finite, N an integer in 1..kMaxGridPoints.
 GridAxis parse_grid_axis(const std::string& option, const std::string& text);
 
+// The checks of a map's axes made before anything is computed (ConfigError naming --x / --y /
+// --boundaries): two keys; with `boundaries` (the curves continue each row in the x key) an x key that
+// can be continued, FROM != TO and N >= 2.
+void check_stability_map_axes(const GridAxis& x, const GridAxis& y, bool boundaries);
+
 struct StabilityCell {
   double x = 0.0, y = 0.0;
   std::string outcome;   // stable | unstable | no_cycle | falls

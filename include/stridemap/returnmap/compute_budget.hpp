@@ -5,6 +5,9 @@
 // solve: the command ends with the labelled outcome `budget_exhausted`, and a journalled run keeps the
 // items it finished (a rerun with a larger budget resumes: the budget keys are not in fingerprints).
 // Integrator steps are bounded per mode by integrator.max_steps.
+// Cancellation (Ctrl-C in the Python module) is checked at the same place: once requested, the next
+// evaluation on any thread throws Cancelled, which every sweep and solver lets through as it lets
+// BudgetExhausted through; walks that evaluate no map check it per step (check_cancellation).
 #pragma once
 
 #include <stdexcept>
@@ -28,6 +31,11 @@ class BudgetExhausted : public std::exception {  // not a runtime_error: no "no 
   std::string what_;
 };
 
+class Cancelled : public std::exception {
+ public:
+  const char* what() const noexcept override { return "cancelled (interrupted)"; }
+};
+
 KeyGroup budget_keys();
 ComputeBudget budget_from_config(const Config& config);
 // The limits every later evaluation is checked against (make_return_map sets them from its config).
@@ -37,5 +45,12 @@ void set_compute_budget(const ComputeBudget& budget);
 void charge_map_evaluation();
 // Evaluations counted so far in this process.
 long map_evaluations_used();
+// A long-lived process (the Python module) makes many runs: each starts the budget's count and wall
+// clock afresh, and clears a cancellation request.
+void restart_compute_budget();
+// Asks every evaluation from now on to throw Cancelled (async-signal-safe: one atomic store).
+void request_cancellation();
+// Throws Cancelled once requested: for loops that make no map evaluation (a walk's steps).
+void check_cancellation();
 
 }  // namespace stridemap
