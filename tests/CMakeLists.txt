@@ -65,3 +65,12 @@ if(Python3_Interpreter_FOUND AND NOT STRIDEMAP_SANITIZE)
       ${PROJECT_SOURCE_DIR}/data 60 16 20)
   set_tests_properties(property_random_configs_labelled_outcome PROPERTIES TIMEOUT 900)
 endif()
+
+# The Python module (python/, issue 20) with Debian's /usr/bin/python3 and pytest: its results equal
+# the command's JSON, its errors name the key, its Jacobian equals finite differences, Ctrl-C stops it.
+if(TARGET stridemap_python AND NOT STRIDEMAP_SANITIZE)
+  add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:stridemap_python>;STRIDEMAP_CLI=$<TARGET_FILE:stridemap_cli>;STRIDEMAP_DATA=${PROJECT_SOURCE_DIR}/data")
+endif()
