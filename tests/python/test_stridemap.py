@@ -200,3 +200,24 @@ def test_sigint_during_a_long_call_raises_keyboard_interrupt():
     # stopped within one map evaluation of the signal (sent 1 s after the start), not at the sweep's end
     assert float(lines[0].split()[2]) < 1.0 + 5.0, lines[0]
     assert lines[1] == "stable", (out, err)
+
+
+def test_a_long_call_releases_the_gil():
+    import threading
+    cfg = stridemap.Config(os.path.join(DATA, "compass_gait.yaml"))
+    count, stop = [0], threading.Event()
+
+    def spin():  # pure Python: runs only while nobody holds the GIL
+        while not stop.is_set():
+            count[0] += 1
+
+    t = threading.Thread(target=spin)
+    t.start()
+    time.sleep(0.05)
+    before = count[0]
+    o = stridemap.orbit_diagram(cfg, "ground.slope", 0.06, 0.09, n=6, transient=200, record=8)
+    during = count[0] - before
+    stop.set()
+    t.join()
+    assert len(o["parameter"]) == 6
+    assert during > 10000, during  # the other thread went on during the call
