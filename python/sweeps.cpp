@@ -284,7 +284,14 @@ py::dict continue_py(const Config& c, const std::string& param, double to, const
       throw NoCycleError("no limit cycle at " + param + " = " + nlohmann::json(run.start_value()).dump() +
                          " to start from (from the initial state and after 20 map iterations): " + why);
     Done x;
-    x.r = run.run(nullptr, nullptr);
+    const bool progress = isatty(STDERR_FILENO) != 0;
+    x.r = run.run(nullptr, nullptr, [&](const std::string&, const Branch& b) {
+      if (progress)
+        std::fprintf(stderr, "\r[continue period %d] point %zu  %s = %.10g ", b.iterates, b.points.size() - 1,
+                     param.c_str(), b.points.back().p);
+      return true;  // Ctrl-C stops the run through the cancellation (python/interrupt.hpp)
+    });
+    if (progress) std::fprintf(stderr, "\n");
     x.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return x;
   });
