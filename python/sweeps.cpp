@@ -44,12 +44,9 @@ int thread_count(int threads, long work) {
 GridAxis grid_axis(const std::string& option, const py::tuple& t) {
   if (t.size() != 4) throw ConfigError(option + ": expected (KEY, FROM, TO, N)");
   // the text KEY:FROM:TO:N of the command, so that the axis is checked (and its values computed) the same way
-  char buf[128];
+  // (numbers in their shortest round-trip form, so the value parsed back is the one given)
   std::string text = py::str(t[0]).cast<std::string>();
-  for (int i = 1; i < 3; ++i) {
-    std::snprintf(buf, sizeof buf, ":%.17g", t[i].cast<double>());
-    text += buf;
-  }
+  for (int i = 1; i < 3; ++i) text += ":" + to_json(t[i], option).dump();
   text += ":" + std::string(py::str(t[3]));
   return parse_grid_axis(option, text);
 }
