@@ -121,14 +121,15 @@ if(STRIDEMAP_WITH_MPI)
 endif()
 
 # The Python module (python/): built when pybind11 is found (.ci/install-deps installs it). Its
-# shared object links the static library, which is then compiled position-independent.
+# shared object links the static library, which is then compiled position-independent. Not in a
+# sanitized build: an instrumented module would need the sanitizer runtime preloaded into python3.
 # Debian's /usr/bin/python3 (its numpy and pytest), not whichever python3 is first on the PATH.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
 find_package(Python COMPONENTS Interpreter Development)
 find_package(pybind11 CONFIG QUIET)
-if(pybind11_FOUND)
+if(pybind11_FOUND AND NOT STRIDEMAP_SANITIZE)
   set_target_properties(stridemap PROPERTIES POSITION_INDEPENDENT_CODE ON)
   add_subdirectory(python)
 endif()
