@@ -61,6 +61,8 @@ add_library(stridemap
   src/fixedpoint/design.cpp
   src/floquet/floquet.cpp
   src/report/stability_report.cpp
+  src/report/walk_report.cpp
+  src/report/design_report.cpp
   src/parallel/hash.cpp
   src/parallel/seeds.cpp
   src/parallel/work_list.cpp
@@ -79,6 +81,7 @@ add_library(stridemap
   src/robustness/mfpt/sampled_chain.cpp
   src/robustness/mfpt/chain_solve.cpp
   src/robustness/along.cpp
+  src/robustness/robustness_run.cpp
   src/diagrams/diagrams.cpp
   src/diagrams/bifurcation_curves.cpp
   src/continuation/parametric_map.cpp
@@ -88,6 +91,7 @@ add_library(stridemap
   src/continuation/two_parameter_map.cpp
   src/continuation/normal_forms.cpp
   src/continuation/bifurcation_curve.cpp
+  src/continuation/branch_run.cpp
 )
 add_library(stridemap::stridemap ALIAS stridemap)
 target_include_directories(stridemap PUBLIC
@@ -117,6 +121,20 @@ cmake_dependent_option(STRIDEMAP_WITH_MPI "Run stridemap robustness under mpirun
 if(STRIDEMAP_WITH_MPI)
   target_link_libraries(stridemap_cli PRIVATE MPI::MPI_CXX)
   target_compile_definitions(stridemap_cli PRIVATE STRIDEMAP_HAVE_MPI)
+endif()
+
+# The Python module (python/): built when pybind11 is found (.ci/install-deps installs it). Its
+# shared object links the static library, which is then compiled position-independent. Not in a
+# sanitized build: an instrumented module would need the sanitizer runtime preloaded into python3.
+# Debian's /usr/bin/python3 (its numpy and pytest), not whichever python3 is first on the PATH.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python COMPONENTS Interpreter Development)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND AND NOT STRIDEMAP_SANITIZE)
+  set_target_properties(stridemap PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(python)
 endif()
 
 include(GNUInstallDirs)
