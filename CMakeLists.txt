@@ -107,7 +107,8 @@ set(STRIDEMAP_COMMAND_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_simulate.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_analyze.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_design.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_robustness.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_diagrams.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_continue.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_keys.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_continue.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_curve.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_keys.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_output.cpp)
 add_executable(stridemap_cli apps/stridemap.cpp ${STRIDEMAP_COMMAND_SOURCES})
 set_target_properties(stridemap_cli PROPERTIES OUTPUT_NAME stridemap)

@@ -71,6 +71,7 @@ void add_analyze_command(CLI::App& app, int& exit_code);
 void add_design_command(CLI::App& app, int& exit_code);
 void add_diagram_commands(CLI::App& app, int& exit_code);  // orbit-diagram, stability-map
 void add_continue_command(CLI::App& app, int& exit_code);
+void add_curve_command(CLI::App& app, int& exit_code);
 void add_robustness_command(CLI::App& app, int& exit_code);
 void add_keys_command(CLI::App& app, int& exit_code);
 

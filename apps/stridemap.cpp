@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   add_design_command(app, exit_code);
   add_diagram_commands(app, exit_code);
   add_continue_command(app, exit_code);
+  add_curve_command(app, exit_code);
   add_robustness_command(app, exit_code);
   add_keys_command(app, exit_code);
   try {

@@ -111,4 +111,28 @@ pid=$!; sleep 0.3; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 cmp -s "$tmp/sm1/stability_map.csv" "$tmp/sm2/stability_map.csv" && ok || bad "resumed stability map differs"
 expect_code 2 "journal of another run" bash -c "mkdir -p '$tmp/sm3' && printf '{\"fingerprint\":\"x\"}\n' > '$tmp/sm3/.journal-stability-map.jsonl' && '$bin' stability-map '$data/compass_gait.yaml' --x ground.slope:0.03:0.09:3 --y model.hip_mass:6:14:2 --out '$tmp/sm3'"
 
+# `curve`: a period-doubling curve in two keys from a continue folder; every point has a multiplier -1
+# and a normal form; bad input names the option
+"$bin" continue "$data/compass_gait.yaml" --param ground.slope --to 0.09 --out "$tmp/cv_br" >/dev/null 2>&1 && ok || bad "continue for curve"
+expect_code 0 "curve from a branch" "$bin" curve "$data/compass_gait.yaml" --bifurcation period_doubling \
+  --params ground.slope,model.hip_mass --from-branch "$tmp/cv_br" --max-points 3 --json --out "$tmp/cv"
+/usr/bin/python3 - "$tmp/out" <<'PY' && ok || bad "curve JSON: points, multiplier -1, normal forms"
+import json, sys
+d = json.load(open(sys.argv[1]))
+pts = d["points"]
+assert len(pts) == 7, len(pts)
+for p in pts:
+    assert min(abs(complex(*m) + 1) for m in p["multipliers"]) < 1e-7, p
+    assert p["normal_form"]["criticality"] in ("supercritical", "subcritical"), p
+assert d["parameters"] == ["ground.slope", "model.hip_mass"]
+PY
+[ -s "$tmp/cv/curve.csv" ] && ok || bad "curve.csv not written"
+expect_code 2 "curve: Neimark-Sacker" "$bin" curve "$data/compass_gait.yaml" --bifurcation neimark_sacker \
+  --params ground.slope,model.hip_mass --to1 0.09
+expect_err "not implemented yet" "Neimark-Sacker curve says so"
+expect_code 2 "curve: one key" "$bin" curve "$data/compass_gait.yaml" --bifurcation fold --params ground.slope --to1 0.09
+expect_err "--params" "curve: --params named"
+expect_code 2 "curve: no start" "$bin" curve "$data/compass_gait.yaml" --bifurcation fold --params ground.slope,model.hip_mass
+expect_err "--from-branch DIR or --to1" "curve: start options named"
+
 finish

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 
@@ -340,6 +341,73 @@ BifurcationCurve continue_bifurcation_curve(TwoParameterMap& F, NormalFormType t
   curve.codim2 = back2;
   curve.codim2.insert(curve.codim2.end(), fwd2.begin(), fwd2.end());
   return curve;
+}
+
+namespace {
+
+nlohmann::json point_json(const CurvePoint& q) {
+  nlohmann::json j;
+  j["p"] = {q.p[0], q.p[1]};
+  j["x"] = std::vector<double>(q.x.data(), q.x.data() + q.x.size());
+  j["multipliers"] = nlohmann::json::array();
+  for (const auto& m : q.multipliers) j["multipliers"].push_back({m.real(), m.imag()});
+  if (q.normal_form.ok)
+    j["normal_form"] = {{"type", normal_form_type_name(q.normal_form.type)},
+                        {"coefficient", q.normal_form.coefficient},
+                        {"accuracy", q.normal_form.accuracy},
+                        {"criticality", q.normal_form.criticality},
+                        {"theta", q.normal_form.theta}};
+  else
+    j["normal_form"] = nullptr;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json curve_to_json(const BifurcationCurve& c, const std::array<std::string, 2>& parameters) {
+  nlohmann::json j;
+  j["type"] = normal_form_type_name(c.type);
+  j["parameters"] = {parameters[0], parameters[1]};
+  j["end"] = {{"backward", c.end_backward}, {"forward", c.end_forward}};
+  j["points"] = nlohmann::json::array();
+  for (const CurvePoint& q : c.points) j["points"].push_back(point_json(q));
+  j["codim2"] = nlohmann::json::array();
+  for (const Codim2Point& q : c.codim2) {
+    nlohmann::json e = point_json(q.at);
+    e["type"] = q.type;
+    e["arclength_bracket"] = q.accuracy;
+    j["codim2"].push_back(e);
+  }
+  return j;
+}
+
+std::string curve_csv(const BifurcationCurve& c, const std::array<std::string, 2>& parameters,
+                      const std::vector<std::string>& coordinates) {
+  std::string out = parameters[0] + "," + parameters[1];
+  for (const std::string& n : coordinates) out += "," + n;
+  out += ",spectral_radius,normal_form_coefficient,normal_form_accuracy,criticality\n";
+  char buf[64];
+  for (const CurvePoint& q : c.points) {
+    auto add = [&](double v) {
+      std::snprintf(buf, sizeof buf, "%.17g", v);
+      out += buf;
+    };
+    add(q.p[0]);
+    out += ",";
+    add(q.p[1]);
+    for (int i = 0; i < q.x.size(); ++i) {
+      out += ",";
+      add(q.x[i]);
+    }
+    out += ",";
+    add(q.multipliers.empty() ? NAN : std::abs(q.multipliers.front()));
+    out += ",";
+    add(q.normal_form.ok ? q.normal_form.coefficient : NAN);
+    out += ",";
+    add(q.normal_form.ok ? q.normal_form.accuracy : NAN);
+    out += "," + (q.normal_form.ok ? q.normal_form.criticality : std::string()) + "\n";
+  }
+  return out;
 }
 
 }  // namespace stridemap

@@ -148,6 +148,9 @@ BranchEnd branch_end(const std::string& s) {
   throw std::runtime_error("unknown branch end '" + s + "'");
 }
 
+
+}  // namespace
+
 Bifurcation bifurcation_from_json(const json& j) {
   Bifurcation b;
   b.type = bifurcation_type(j.at("type").get<std::string>());
@@ -163,8 +166,6 @@ Bifurcation bifurcation_from_json(const json& j) {
   b.detail = j.at("detail").get<std::string>();
   return b;
 }
-
-}  // namespace
 
 json multiplier_to_json(const Multiplier& m) {
   Eigen::VectorXd re(m.vector.size()), im(m.vector.size());

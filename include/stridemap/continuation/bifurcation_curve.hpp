@@ -20,6 +20,7 @@
 
 #include <Eigen/Dense>
 #include <complex>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -63,5 +64,13 @@ struct CurveOptions {
 // then continued in both directions. Throws std::invalid_argument if `type` is Neimark-Sacker (not yet).
 BifurcationCurve continue_bifurcation_curve(TwoParameterMap& F, NormalFormType type, const Eigen::VectorXd& x,
                                             const Eigen::Vector2d& p, const CurveOptions& options = {});
+
+// JSON of the curve: type, parameters, ends, points (p, x, multipliers as [re, im], the normal form)
+// and codim2 (type, the point, the bracket width).
+nlohmann::json curve_to_json(const BifurcationCurve& c, const std::array<std::string, 2>& parameters);
+// curve.csv: one row per point (p1, p2, x..., the critical multiplier's neighbours' moduli, the
+// normal-form coefficient and its accuracy).
+std::string curve_csv(const BifurcationCurve& c, const std::array<std::string, 2>& parameters,
+                      const std::vector<std::string>& coordinates);
 
 }  // namespace stridemap

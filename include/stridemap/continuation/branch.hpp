@@ -89,6 +89,7 @@ struct Branch {
 nlohmann::json branch_to_json(const Branch& b);
 Branch branch_from_json(const nlohmann::json& j);
 nlohmann::json bifurcation_to_json(const Bifurcation& b);
+Bifurcation bifurcation_from_json(const nlohmann::json& j);
 nlohmann::json multiplier_to_json(const Multiplier& m);
 
 // A one-screen summary: points, stable ranges, bifurcations with their parameters, the end reason.
