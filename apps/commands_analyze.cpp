@@ -11,6 +11,7 @@ int run_analyze(const CommonOptions& o, const std::string& markdown_path, const 
   if (!markdown_path.empty()) check_output_file("--markdown", markdown_path);  // before the analysis, not after
   std::unique_ptr<ReturnMap> map = make_return_map(c);
   AnalyzeOptions opt;
+  opt.accuracy = true;  // the digits printed come with their estimated error
   if (!shooting.method.empty()) opt.fixed_point.method = shooting.method;
   opt.fixed_point.segments = shooting.segments;
   opt.fixed_point.slices = shooting.slices;

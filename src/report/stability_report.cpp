@@ -108,6 +108,81 @@ std::string solver_description(const FixedPointResult& r) {
   return s;
 }
 
+// The cycle solved again from `fp` with the integrator's and the solver's tolerances divided by ten;
+// each figure's change is the estimate of its error (StabilityAnalysis::accuracy).
+AccuracyEstimate tenfold_tightening(ReturnMap& map, const AnalyzeOptions& opt, const FixedPointResult& fp,
+                                    const FloquetResult& exact) {
+  AccuracyEstimate e;
+  e.requested = true;
+  const IntegratorOptions keep = map.integrator();
+  IntegratorOptions tight = keep;
+  tight.rtol = keep.rtol / 10.0;
+  tight.atol = keep.atol / 10.0;
+  FixedPointOptions fo = opt.fixed_point;
+  fo.method = fp.method;
+  if (!fp.segmentation.empty()) fo.segments = fp.segmentation;
+  fo.tolerance = opt.fixed_point.tolerance / 10.0;
+  e.rtol = tight.rtol;
+  e.atol = tight.atol;
+  e.fixed_point_tolerance = fo.tolerance;
+  map.set_integrator(tight);
+  const FixedPointResult r = find_fixed_point(map, fp.x, fo);
+  // The solver stops at once when the residual is already below its floor; one Newton step at the tight
+  // tolerances, x - (J - I)^{-1} (P(x) - x), moves the point to the tight map's fixed point regardless.
+  MapEvaluation at;
+  Eigen::VectorXd x = r.x;
+  if (r.converged) {
+    const MapEvaluation ev = map.evaluate(r.x, true);
+    if (ev.ok) {
+      const Eigen::MatrixXd A = ev.jacobian - Eigen::MatrixXd::Identity(x.size(), x.size());
+      x = r.x - A.colPivHouseholderQr().solve(ev.x_next - r.x);
+      at = map.evaluate(x, true);
+    }
+  }
+  map.set_integrator(keep);
+  if (!r.converged || !at.ok || at.steps.empty() || at.jacobian.rows() != fp.x.size()) {
+    e.note = "the tightened solve did not converge: " + (r.converged ? at.detail : r.reason);
+    return e;
+  }
+  const FloquetResult f = floquet_multipliers(at.jacobian, map.structural_zero_count(at));
+  if (f.multipliers.size() != exact.multipliers.size()) {
+    e.note = "the tightened solve has another number of non-trivial multipliers";
+    return e;
+  }
+  e.fixed_point_change = (x - fp.x).cwiseAbs();
+  e.before_impact_change = (at.steps.back().x_minus - fp.at.steps.back().x_minus).cwiseAbs();
+  std::vector<bool> used(f.multipliers.size(), false);
+  for (const Multiplier& m : exact.multipliers) {  // nearest unused: a conjugate pair stays paired
+    size_t best = 0;
+    double d = INFINITY;
+    for (size_t j = 0; j < f.multipliers.size(); ++j)
+      if (!used[j] && std::abs(f.multipliers[j].value - m.value) < d) d = std::abs(f.multipliers[j].value - m.value), best = j;
+    used[best] = true;
+    e.multiplier_change.push_back(d);
+  }
+  e.spectral_radius_change = std::abs(f.spectral_radius - exact.spectral_radius);
+  e.computed = true;
+  return e;
+}
+
+json accuracy_json(const AccuracyEstimate& e) {
+  json j = {{"computed", e.computed},
+            {"method", "change under a tenfold tightening of the integrator rtol and atol and the fixed-point "
+                       "tolerance, the cycle solved again"},
+            {"integrator_rtol", e.rtol},
+            {"integrator_atol", e.atol},
+            {"fixed_point_tolerance", e.fixed_point_tolerance}};
+  if (!e.computed) {
+    j["note"] = e.note;
+    return j;
+  }
+  j["fixed_point_change"] = vec(e.fixed_point_change);
+  j["state_before_impact_change"] = vec(e.before_impact_change);
+  j["multiplier_change"] = e.multiplier_change;
+  j["spectral_radius_change"] = e.spectral_radius_change;
+  return j;
+}
+
 }  // namespace
 
 StabilityAnalysis analyze_stability(ReturnMap& map, const AnalyzeOptions& opt) {
@@ -136,6 +211,7 @@ StabilityAnalysis analyze_stability(ReturnMap& map, const AnalyzeOptions& opt) {
   const int z = map.structural_zero_count(fp.at);
   const std::string zx = map.structural_zero_explanation(fp.at);
   a.exact = floquet_multipliers(fp.at.jacobian, z, zx);
+  if (opt.accuracy) a.accuracy = tenfold_tightening(map, opt, fp, a.exact);
   if (opt.finite_differences) {
     const IntegratorOptions keep = map.integrator();
     IntegratorOptions tight = keep;
@@ -251,6 +327,7 @@ json report_json(const ReturnMap& map, const StabilityAnalysis& a) {
     j["multipliers_finite_differences"] = f;
     j["exact_vs_finite_difference"] = a.exact_vs_finite;
   }
+  if (a.accuracy.requested) j["accuracy"] = accuracy_json(a.accuracy);
   j["gait"] = a.gait;
   j["period_time"] = a.gait["map_time"];
   return j;
@@ -269,15 +346,29 @@ std::string report_markdown(const ReturnMap& map, const StabilityAnalysis& a) {
     << a.fixed_point.iterations << " iterations (" << a.fixed_point.reason << ").\n\n";
   if (!a.converged) return o.str();
   const auto names = map.coordinate_names();
-  o << "## Fixed point\n\n| coordinate | after impact | before impact |\n|---|---|---|\n";
+  const AccuracyEstimate& acc = a.accuracy;
+  o << "## Fixed point\n\n| coordinate | after impact | before impact |" << (acc.computed ? " change (after / before) |" : "")
+    << "\n|---|---|---|" << (acc.computed ? "---|" : "") << "\n";
   const Eigen::VectorXd& xm = a.fixed_point.at.steps.back().x_minus;
-  for (size_t i = 0; i < names.size(); ++i) o << "| " << names[i] << " | " << a.fixed_point.x[i] << " | " << xm[i] << " |\n";
+  for (size_t i = 0; i < names.size(); ++i) {
+    o << "| " << names[i] << " | " << a.fixed_point.x[i] << " | " << xm[i] << " |";
+    if (acc.computed) o << " " << acc.fixed_point_change[i] << " / " << acc.before_impact_change[i] << " |";
+    o << "\n";
+  }
   const json& g = a.gait;
   o << "\nStep time " << g["step_time_mean"].get<double>() << ", stride time " << g["stride_time"].get<double>()
     << ", step length " << g["step_length_mean"].get<double>() << ", speed " << g["walking_speed"].get<double>()
-    << ".\n\n## Floquet multipliers (exact: sensitivities + saltation)\n\n| re | im | abs | angle |\n|---|---|---|---|\n";
-  for (const Multiplier& m : a.exact.multipliers)
-    o << "| " << m.value.real() << " | " << m.value.imag() << " | " << m.abs() << " | " << m.angle() << " |\n";
+    << ".\n\n## Floquet multipliers (exact: sensitivities + saltation)\n\n| re | im | abs | angle |"
+    << (acc.computed ? " change |" : "") << "\n|---|---|---|---|" << (acc.computed ? "---|" : "") << "\n";
+  for (size_t k = 0; k < a.exact.multipliers.size(); ++k) {
+    const Multiplier& m = a.exact.multipliers[k];
+    o << "| " << m.value.real() << " | " << m.value.imag() << " | " << m.abs() << " | " << m.angle() << " |";
+    if (acc.computed) o << " " << acc.multiplier_change[k] << " |";
+    o << "\n";
+  }
+  if (acc.computed)
+    o << "\nChanges: the cycle solved again with the integrator's rtol " << acc.rtol << ", atol " << acc.atol
+      << " and the fixed-point tolerance " << acc.fixed_point_tolerance << " (each tenfold tighter).\n";
   o << "\nSpectral radius " << a.exact.spectral_radius << ". Trivial (structural) multipliers, reported apart: ";
   for (const Multiplier& m : a.exact.trivial) o << m.abs() << " ";
   o << "(" << a.exact.trivial_explanation << ").\n\n";
@@ -311,20 +402,33 @@ std::string report_text(const ReturnMap& map, const StabilityAnalysis& a) {
   if (!a.converged) return o.str();
   const auto names = map.coordinate_names();
   const Eigen::VectorXd& xm = a.fixed_point.at.steps.back().x_minus;
-  o << "fixed point (after impact | before impact):\n";
+  const AccuracyEstimate& acc = a.accuracy;
+  o << "fixed point (after impact | before impact" << (acc.computed ? "; change under tenfold tighter tolerances" : "")
+    << "):\n";
   for (size_t i = 0; i < names.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "  %-10s %+.10f | %+.10f\n", names[i].c_str(), a.fixed_point.x[i], xm[i]);
+    std::snprintf(buf, sizeof buf, "  %-10s %+.10f | %+.10f", names[i].c_str(), a.fixed_point.x[i], xm[i]);
     o << buf;
+    if (acc.computed) {
+      std::snprintf(buf, sizeof buf, "   %.1e | %.1e", acc.fixed_point_change[i], acc.before_impact_change[i]);
+      o << buf;
+    }
+    o << "\n";
   }
   const json& g = a.gait;
   std::snprintf(buf, sizeof buf, "step time %.6f, stride time %.6f, step length %.6f, speed %.6f\n",
                 g["step_time_mean"].get<double>(), g["stride_time"].get<double>(), g["step_length_mean"].get<double>(),
                 g["walking_speed"].get<double>());
-  o << buf << "multipliers (exact)              |lambda|     angle\n";
-  for (const Multiplier& m : a.exact.multipliers) {
-    std::snprintf(buf, sizeof buf, "  %+.10f %+.10fi   %.10f  %+.6f\n", m.value.real(), m.value.imag(), m.abs(),
+  o << buf << "multipliers (exact)              |lambda|     angle" << (acc.computed ? "      change" : "") << "\n";
+  for (size_t k = 0; k < a.exact.multipliers.size(); ++k) {
+    const Multiplier& m = a.exact.multipliers[k];
+    std::snprintf(buf, sizeof buf, "  %+.10f %+.10fi   %.10f  %+.6f", m.value.real(), m.value.imag(), m.abs(),
                   m.angle());
     o << buf;
+    if (acc.computed) {
+      std::snprintf(buf, sizeof buf, "   %.1e", acc.multiplier_change[k]);
+      o << buf;
+    }
+    o << "\n";
   }
   o << "trivial multipliers (" << a.exact.trivial_explanation << "):";
   for (const Multiplier& m : a.exact.trivial) {
@@ -335,6 +439,15 @@ std::string report_text(const ReturnMap& map, const StabilityAnalysis& a) {
   if (a.has_finite) {
     std::snprintf(buf, sizeof buf, "finite differences agree to %.2e\n", a.exact_vs_finite);
     o << buf;
+  }
+  if (acc.computed) {
+    std::snprintf(buf, sizeof buf,
+                  "accuracy: changes above are from the cycle solved again at rtol %.0e, atol %.0e, fixed-point "
+                  "tolerance %.0e; the spectral radius moves %.1e\n",
+                  acc.rtol, acc.atol, acc.fixed_point_tolerance, acc.spectral_radius_change);
+    o << buf;
+  } else if (acc.requested) {
+    o << "accuracy: not estimated: " << acc.note << "\n";
   }
   if (g.contains("control") && !g["control"].empty() && g["control"]["tau"]["peak_torque"].get<double>() > 0.0) {
     o << "control term   mean power [W]   peak torque [N m]\n";

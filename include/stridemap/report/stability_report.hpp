@@ -1,7 +1,9 @@
 // The stability report (the main job of `stridemap analyze`): find the limit cycle of a config's
 // return map, its Floquet multipliers two ways (exact and finite differences), the gait's figures
 // (step and stride time, step length, speed, mechanical power and peak torque of each control term),
-// and a plain verdict. Output as JSON, Markdown and plain text.
+// and a plain verdict, and (AnalyzeOptions::accuracy) the accuracy of what it prints: how far each
+// fixed-point coordinate and multiplier moves when the cycle is found again with every tolerance ten
+// times tighter. Output as JSON, Markdown and plain text.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -20,6 +22,22 @@ struct AnalyzeOptions {
   double fd_step = 1e-4;
   double fd_rtol = 1e-12;       // integrator tolerance for the finite-difference Jacobian
   double sample_dt = 1e-3;      // for powers and peak torques
+  bool accuracy = false;        // also estimate the accuracy (a second solve at tenfold tighter tolerances)
+};
+
+// The change of each printed figure when the integrator's rtol and atol and the fixed-point tolerance
+// are all divided by ten and the cycle is solved again from the one found: an estimate of the error
+// of the figures at the config's tolerances (computed, not assumed from the tolerances).
+struct AccuracyEstimate {
+  bool requested = false;                   // AnalyzeOptions::accuracy was set
+  bool computed = false;
+  std::string note;                         // why not computed (the tightened solve failed), or empty
+  double rtol = 0.0, atol = 0.0;            // the tightened integrator tolerances
+  double fixed_point_tolerance = 0.0;       // the tightened fixed-point tolerance
+  Eigen::VectorXd fixed_point_change;       // |x_tight - x| per coordinate, after impact
+  Eigen::VectorXd before_impact_change;     // the same for the state just before the last impact
+  std::vector<double> multiplier_change;    // per exact multiplier (matched by nearest value)
+  double spectral_radius_change = 0.0;
 };
 
 struct StabilityAnalysis {
@@ -32,6 +50,7 @@ struct StabilityAnalysis {
   FloquetResult finite;
   bool has_finite = false;
   double exact_vs_finite = 0.0;  // max distance between the two multiplier sets
+  AccuracyEstimate accuracy;
   nlohmann::json gait;           // figures of the gait
   nlohmann::json attempts;       // the solver attempts made
 };
