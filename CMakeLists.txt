@@ -61,6 +61,7 @@ add_library(stridemap
   src/fixedpoint/design.cpp
   src/floquet/floquet.cpp
   src/report/stability_report.cpp
+  src/report/gait_animation.cpp
   src/parallel/hash.cpp
   src/parallel/seeds.cpp
   src/parallel/work_list.cpp
@@ -101,8 +102,23 @@ set(STRIDEMAP_COMMAND_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_analyze.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_design.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_robustness.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_diagrams.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_continue.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_keys.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_output.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_report.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_output.cpp)
+# Generated headers of the command: the report page's script and style (apps/report/, embedded as
+# string constants) and the version from git describe (provenance of every output file).
+set(STRIDEMAP_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(STRIDEMAP_REPORT_ASSETS ${CMAKE_CURRENT_SOURCE_DIR}/apps/report/report.css ${CMAKE_CURRENT_SOURCE_DIR}/apps/report/report.js)
+add_custom_command(OUTPUT ${STRIDEMAP_GENERATED_DIR}/report_assets.hpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${STRIDEMAP_GENERATED_DIR}/report_assets.hpp "-DNAMES=kReportCss$<SEMICOLON>kReportJs"
+          "-DFILES=${CMAKE_CURRENT_SOURCE_DIR}/apps/report/report.css$<SEMICOLON>${CMAKE_CURRENT_SOURCE_DIR}/apps/report/report.js"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${STRIDEMAP_REPORT_ASSETS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake VERBATIM)
+add_custom_target(stridemap_version BYPRODUCTS ${STRIDEMAP_GENERATED_DIR}/version.hpp
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${STRIDEMAP_GENERATED_DIR}/version.hpp
+          -DFALLBACK=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_version.cmake VERBATIM)
+add_custom_target(stridemap_generated DEPENDS ${STRIDEMAP_GENERATED_DIR}/report_assets.hpp stridemap_version)
 add_executable(stridemap_cli apps/stridemap.cpp ${STRIDEMAP_COMMAND_SOURCES})
+add_dependencies(stridemap_cli stridemap_generated)
+target_include_directories(stridemap_cli PRIVATE ${STRIDEMAP_GENERATED_DIR})
 set_target_properties(stridemap_cli PROPERTIES OUTPUT_NAME stridemap)
 target_link_libraries(stridemap_cli PRIVATE stridemap nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(stridemap_cli PRIVATE -Wall -Wextra)

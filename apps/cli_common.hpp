@@ -55,6 +55,11 @@ void write_file_atomic(const std::string& path, const std::string& content);
 // Runs analysis/SCRIPT DIR with a python3 that imports matplotlib, by argument vector (no shell);
 // with `json_stdout` the script's stdout goes to stderr. A failure is reported, not fatal.
 void plot_with_script(const std::string& script, const std::string& dir, bool json_stdout = false);
+// Where an output came from: the config's path and content hash (FNV-1a, parallel/hash.hpp), the --set
+// overrides, the stridemap version (git describe at build time) and the date (UTC). Every output file
+// records it: JSON under "provenance", CSV as leading "# key: value" comment lines.
+json provenance(const CommonOptions& o);
+std::string provenance_csv_comment(const CommonOptions& o);
 // Creates the directory (and parents) if needed.
 void ensure_directory(const std::string& dir);
 
@@ -68,6 +73,7 @@ void add_diagram_commands(CLI::App& app, int& exit_code);  // orbit-diagram, sta
 void add_continue_command(CLI::App& app, int& exit_code);
 void add_robustness_command(CLI::App& app, int& exit_code);
 void add_keys_command(CLI::App& app, int& exit_code);
+void add_report_command(CLI::App& app, int& exit_code);
 
 int run_model(const CommonOptions& o, const std::string& q, const std::string& qd, const std::string& side);
 int run_impact(const CommonOptions& o, const std::string& q, const std::string& qd, const std::string& side,

@@ -14,11 +14,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <utility>
 
 #include "cli_common.hpp"
+#include "stridemap/parallel/hash.hpp"
+#include "version.hpp"  // generated: STRIDEMAP_VERSION from git describe
 
 extern char** environ;
 
@@ -220,6 +224,30 @@ void write_file_atomic(const std::string& path, const std::string& content) {
     fsync(dfd);
     close(dfd);
   }
+}
+
+json provenance(const CommonOptions& o) {
+  std::ifstream in(o.config_path, std::ios::binary);
+  std::ostringstream content;
+  content << in.rdbuf();
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return {{"config", o.config_path},
+          {"config_hash", "fnv1a64:" + fnv1a64_hex(content.str())},
+          {"overrides", o.sets},
+          {"stridemap_version", STRIDEMAP_VERSION},
+          {"date", date}};
+}
+
+std::string provenance_csv_comment(const CommonOptions& o) {
+  const json p = provenance(o);
+  std::string overrides;
+  for (const auto& s : p["overrides"]) overrides += (overrides.empty() ? "" : " ") + std::string("--set ") + s.get<std::string>();
+  std::string c;
+  for (const char* k : {"config", "config_hash", "stridemap_version", "date"})
+    c += std::string("# ") + k + ": " + p[k].get<std::string>() + "\n";
+  return c + "# overrides: " + (overrides.empty() ? "none" : overrides) + "\n";
 }
 
 namespace {

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   add_continue_command(app, exit_code);
   add_robustness_command(app, exit_code);
   add_keys_command(app, exit_code);
+  add_report_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -27,6 +27,11 @@ add_test(NAME bad_input_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_t
 # Compute budget, thread start and write failures, degenerate cycles (issue 16 part 4).
 add_test(NAME faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR})
+# `stridemap report` pages in headless Chromium (Debian chromium, .ci/install-deps): no console errors,
+# no network, every figure drawn, the animation advancing; screenshots kept in build/report_screenshots.
+add_test(NAME report_browser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.py
+         $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/report_screenshots)
+set_tests_properties(report_browser PROPERTIES TIMEOUT 180)
 # Not in a sanitized build: its static library needs the sanitizer runtime at the consumer's link, and
 # packaging is the normal build's to check.
 if(NOT STRIDEMAP_SANITIZE)

@@ -51,6 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   stridemap::cli::add_continue_command(app, exit_code);
   stridemap::cli::add_robustness_command(app, exit_code);
   stridemap::cli::add_keys_command(app, exit_code);
+  stridemap::cli::add_report_command(app, exit_code);
   // The callbacks own the options' storage (apps/: "options kept alive by the callback"), so they are
   // moved aside, not destroyed, until the parse is over.
   std::vector<std::function<void()>> kept;
