@@ -46,7 +46,7 @@
   }
   function fix(v, d) { const s = v.toFixed(d); return v >= 0 && !s.startsWith("-") ? "+" + s : s; }
   function sci(v) { return v === 0 ? "0" : v.toExponential(1); }
-  function num(v, p) { return Number(v).toPrecision(p || 6); }
+  function num(v, p) { return Number.isInteger(v) ? String(v) : Number(v).toPrecision(p || 6); }
   const isRate = (n) => n.startsWith("qd") || n.endsWith("_dot");
   const scaled = R.model === "simplest_walker";
   const unitOf = (n) => (isRate(n) ? (scaled ? "rad per sqrt(l/g)" : "rad/s") : "rad");
@@ -83,7 +83,18 @@
     if (y1 - y0 < 1e-12) { y0 -= 0.5; y1 += 0.5; }
     const px = (x1 - x0) * 0.04, py = (y1 - y0) * 0.06;
     x0 -= px; x1 += px; y0 -= py; y1 += py;
-    const legendRows = Math.ceil(series.filter((s) => s.label).length / 3);
+    g.font = "12px system-ui, sans-serif";
+    const legendLayout = [];  // [x, row] of each labelled series, entries as wide as their text
+    {
+      let x = 0, row = 0;
+      for (const s of series) {
+        if (!s.label) continue;
+        const w = 36 + g.measureText(s.label).width;
+        if (x > 0 && x + w > W - 78) { x = 0; ++row; }
+        legendLayout.push([x, row]); x += w;
+      }
+    }
+    const legendRows = legendLayout.length ? legendLayout[legendLayout.length - 1][1] + 1 : 0;
     const M = { l: 64, r: 14, t: opts.title ? 24 : 10, b: 44 + 16 * legendRows };
     const pw = W - M.l - M.r, ph = H - M.t - M.b;
     if (opts.equal) {  // same scale on both axes (the unit circle stays round)
@@ -96,13 +107,18 @@
     g.font = "12px system-ui, sans-serif";
     // ticks and grid
     function ticks(a, b, log) {
-      if (log) { const out = []; for (let k = Math.floor(a); k <= Math.ceil(b); ++k) if (k >= a && k <= b) out.push(k); return out; }
+      if (log) {  // decades, and 2 and 5 (or every digit) between them when the axis spans few decades
+        const out = [], ms = b - a > 4 ? [1] : b - a > 1.5 ? [1, 2, 5] : [1, 2, 3, 4, 5, 6, 7, 8, 9];
+        for (let k = Math.floor(a); k <= Math.ceil(b); ++k)
+          for (const m of ms) { const v = k + Math.log10(m); if (v >= a && v <= b) out.push(v); }
+        return out;
+      }
       const step = Math.pow(10, Math.floor(Math.log10((b - a) / 5)));
       const m = [1, 2, 5, 10].find((f) => (b - a) / (f * step) <= 7) * step;
       const out = []; for (let v = Math.ceil(a / m) * m; v <= b + 1e-12 * m; v += m) out.push(Math.abs(v) < 1e-12 * m ? 0 : v);
       return out;
     }
-    const label = (v, log) => (log ? (Math.abs(v) <= 3 ? String(Math.pow(10, v)) : "1e" + v) : String(+v.toPrecision(6)));
+    const label = (v, log) => (log ? String(+Math.pow(10, v).toPrecision(3)) : String(+v.toPrecision(6)));
     g.strokeStyle = "#e6e6e6"; g.fillStyle = "#333"; g.lineWidth = 1;
     g.textAlign = "center"; g.textBaseline = "top";
     for (const v of ticks(x0, x1, opts.xlog)) {
@@ -111,7 +127,7 @@
       g.fillText(label(v, opts.xlog), xx, M.t + ph + 4);
     }
     g.textAlign = "right"; g.textBaseline = "middle";
-    for (const v of ticks(y0, y1, opts.ylog)) {
+    for (const v of opts.noYTicks ? [] : ticks(y0, y1, opts.ylog)) {
       const yy = M.t + ph - ((v - y0) / (y1 - y0)) * ph;
       g.beginPath(); g.moveTo(M.l, yy); g.lineTo(M.l + pw, yy); g.stroke();
       g.fillText(label(v, opts.ylog), M.l - 4, yy);
@@ -150,10 +166,10 @@
     if (opts.over) opts.over(g, X, Y);
     g.restore();
     // legend, below the axes (never over the data)
-    let lx = M.l, ly = H - 16 * legendRows - 4, n = 0;
+    let ly = H - 16 * legendRows - 4, n = 0;
     for (const s of series) {
       if (!s.label) continue;
-      const cx = lx + (n % 3) * (pw / 3), cy = ly + Math.floor(n / 3) * 16;
+      const cx = 64 + legendLayout[n][0], cy = ly + legendLayout[n][1] * 16;
       g.strokeStyle = s.color || C.blue; g.fillStyle = s.color || C.blue; g.lineWidth = 2;
       if (s.line !== false) { g.setLineDash(s.dash ? [6, 4] : []); g.beginPath(); g.moveTo(cx, cy + 7); g.lineTo(cx + 22, cy + 7); g.stroke(); g.setLineDash([]); }
       if (s.marker) marker(g, s.marker, cx + 11, cy + 7, s.color, s.size);
@@ -283,18 +299,18 @@
     function draw(time) {
       const s = at(time);
       const hipW = world(s.pos.hip);
-      const scale = is3d ? 230 : 250;
+      const scale = is3d ? 300 : 260;
       ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
       let proj;
       if (is3d) {
-        const cx = hipW[0], cy = (s.pos.hip[1] + s.pos.swing_hip[1]) / 2, cz = 0.55;
+        const cx = hipW[0], cy = (s.pos.hip[1] + s.pos.swing_hip[1]) / 2, cz = 0.5;
         const ca = Math.cos(az), sa = Math.sin(az), ce = Math.cos(el3), se = Math.sin(el3), D = 4.0;
         proj = (p) => {
           const w = world(p), a = w[0] - cx, b = w[1] - cy, c = w[2] - cz;
           const x1 = a * ca + b * sa, y1 = -a * sa + b * ca;     // turn about the vertical
-          const depth = y1 * ce + c * se, up = -y1 * se + c * ce;  // tilt: look slightly down
+          const depth = y1 * ce - c * se, up = y1 * se + c * ce;  // tilt: the camera above, looking down
           const f = D / (D + depth);
-          return [W / 2 + scale * x1 * f, H * 0.62 - scale * up * f];
+          return [W / 2 + scale * x1 * f, H * 0.55 - scale * up * f];
         };
       } else {
         const cx = hipW[0];
@@ -382,7 +398,7 @@
     const s = section("Stability report");
     const names = data.coordinates, A = R.accuracy || { computed: false };
     const row = el("div", { class: "row" }); s.append(row);
-    const c1 = el("div", { class: "col" }), c2 = el("div", { class: "col" }); row.append(c1, c2);
+    const c1 = el("div", { class: "col fit" }), c2 = el("div", { class: "col fit" }); row.append(c1, c2);
     c1.append(el("h3", { text: "Fixed point (on the section: just after heel strike) and just before the impact" }));
     c1.append(table(["coordinate", "unit", "after impact", "before impact", "change", ""],
       names.map((n, i) => {
@@ -452,7 +468,7 @@
       for (let j = 1; j <= 3; ++j)
         Plot(tg, { id: "torque_" + j, width: 380, height: 330, title: "torque at the " + joints[j - 1],
           xlabel: "time [s]", ylabel: "torque [N m]", xname: "t", yname: "torque",
-          series: terms.map((n, k) => ({ x: t, y: rows.map((r) => r[ci(n + j)]), breaks, color: PALETTE[k],
+          series: terms.map((n, k) => ({ x: t, y: rows.map((r) => r[ci(n + j)]), breaks, color: n === "tau" ? C.black : PALETTE[k],
             width: n === "tau" ? 2.4 : 1.4, dash: n === "tau_lock", label: n === "tau" ? "total" : n })) });
       s.append(el("div", { class: "caption", text: "Torques over one map (" + num(R.gait.map_time, 4) + " s) by control term " +
         "(decoupling, gravity compensation, energy feedback, hip lock, roll law) and their total." }));
@@ -535,7 +551,11 @@
       const xs = [...new Set(cells.map((c) => c.x))].sort((a, b) => a - b), ys = [...new Set(cells.map((c) => c.y))].sort((a, b) => a - b);
       const dx = xs.length > 1 ? xs[1] - xs[0] : 1, dy = ys.length > 1 ? ys[1] - ys[0] : 1;
       const viridis = ["#440154", "#3b528b", "#21918c", "#5ec962", "#fde725"];
-      const colour = (r) => { const v = Math.max(0, Math.min(1, r / 2)) * (viridis.length - 1), k = Math.min(viridis.length - 2, Math.floor(v)); return viridis[v >= viridis.length - 1 ? viridis.length - 1 : k]; };
+      const rgb = viridis.map((h) => [1, 3, 5].map((i) => parseInt(h.slice(i, i + 2), 16)));
+      const colour = (r) => {  // viridis, linear between its stops, 0 .. 2 (beyond: the end colour)
+        const v = Math.max(0, Math.min(1, r / 2)) * (rgb.length - 1), k = Math.min(rgb.length - 2, Math.floor(v)), f = v - k;
+        return "rgb(" + [0, 1, 2].map((i) => Math.round(rgb[k][i] + (rgb[k + 1][i] - rgb[k][i]) * f)).join(",") + ")";
+      };
       const groups = {};
       for (const c of cells) (groups[c.outcome] = groups[c.outcome] || []).push(c);
       const sym = { stable: ["dot", C.black], unstable: ["cross", C.red] };
@@ -554,7 +574,12 @@
         under: (g, X, Y) => { for (const c of cells) if (c.spectral_radius !== null && c.spectral_radius !== undefined) {
           g.fillStyle = colour(c.spectral_radius); g.globalAlpha = 0.55;
           g.fillRect(X(c.x - dx / 2), Y(c.y + dy / 2), X(c.x + dx / 2) - X(c.x - dx / 2) + 0.5, Y(c.y - dy / 2) - Y(c.y + dy / 2) + 0.5); g.globalAlpha = 1; } },
-        caption: "S: stable cycle, u: unstable (the terminal's symbols); cells coloured by spectral radius (viridis, dark 0, yellow 2 and above); bifurcation curves in purple. Hover a cell for its values." });
+        caption: "S: stable cycle, u: unstable (the terminal's symbols); cells coloured by spectral radius (scale below); bifurcation curves in purple. Hover a cell for its values." });
+      const bar = [], barx = [];
+      for (let k = 0; k <= 100; ++k) { barx.push(k / 50); bar.push(0); }
+      Plot(s, { id: "colour_bar_" + figures.length, width: 700, height: 92, xlabel: "spectral radius (cell colour)", ylabel: "", noYTicks: true,
+        series: [{ x: barx, y: bar, line: false, hover: false }], range: { y0: -0.5, y1: 0.5 },
+        under: (g, X, Y) => { for (const r of barx) { g.fillStyle = colour(r); g.globalAlpha = 0.55; g.fillRect(X(r) - 4, Y(0.6), 9, Y(-0.6) - Y(0.6)); g.globalAlpha = 1; } } });
     } else if (inc.kind === "orbit-diagram") {
       const rows = inc.csv["orbit.csv"] ? csvRows(inc.csv["orbit.csv"]) : [];
       const par = f["orbit.json"].param;
