@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <CLI/CLI.hpp>
 #include <memory>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -53,7 +54,11 @@ void check_output_file(const std::string& option, const std::string& path);
 // Writes `content` to `path` atomically: mkstemp in its folder, fsync, rename; never onto an input.
 void write_file_atomic(const std::string& path, const std::string& content);
 // Runs analysis/SCRIPT DIR with a python3 that imports matplotlib, by argument vector (no shell);
-// with `json_stdout` the script's stdout goes to stderr. A failure is reported, not fatal.
+// with `json_stdout` the script's stdout goes to stderr. A plot that fails throws PlotError (main:
+// exit 3 with the reason; the data files are already written).
+struct PlotError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 void plot_with_script(const std::string& script, const std::string& dir, bool json_stdout = false);
 // Where an output came from: the config's path and content hash (FNV-1a, parallel/hash.hpp), the --set
 // overrides, the stridemap version (git describe at build time) and the date (UTC). Every output file

@@ -293,14 +293,12 @@ std::string find_python() {
 void plot_with_script(const std::string& script, const std::string& dir, bool json_stdout) {
   const std::string python = find_python();
   const std::string path = std::string(STRIDEMAP_ANALYSIS_DIR) + "/" + script;
-  if (python.empty()) {
-    std::cerr << "stridemap: plotting failed: no python3 with matplotlib (/usr/bin/python3 or on PATH) for " << path
-              << "\n";
-    return;
-  }
+  if (python.empty()) throw PlotError("no python3 with matplotlib (/usr/bin/python3 or on PATH) for " + path);
   // With --json, stdout is one JSON document: the script's chatter goes to stderr.
-  if (spawn_wait({python, path, dir}, json_stdout) != 0)
-    std::cerr << "stridemap: plotting failed: " << python << " " << path << " " << dir << "\n";
+  const int status = spawn_wait({python, path, dir}, json_stdout);
+  if (status != 0)
+    throw PlotError(python + " " + path + " " + dir + (status < 0 ? ": did not run or was killed" : ": exit status " +
+                    std::to_string(status)) + " (its own message is above)");
 }
 
 }  // namespace stridemap::cli

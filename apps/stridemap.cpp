@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   } catch (const BudgetExhausted& e) {
     std::cerr << "stridemap: " << e.what() << "\n";
     return 4;
+  } catch (const PlotError& e) {  // the data are written; the figure is not
+    std::cerr << "stridemap: plotting failed: " << e.what() << "\n";
+    return 3;
   } catch (const NoCycleError& e) {  // a numerical outcome of the config's gait, not a fault of ours
     std::cerr << "stridemap: no_cycle: " << e.what() << "\n";
     return 1;
