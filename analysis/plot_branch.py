@@ -25,7 +25,7 @@ MARK = {"fold": ("s", "tab:green"), "period_doubling": ("o", "tab:red"), "neimar
 
 def load(path):
     with open(path) as f:
-        return list(csv.DictReader(f))
+        return list(csv.DictReader(l for l in f if not l.startswith("#")))  # after the provenance lines
 
 
 def main():

@@ -27,7 +27,7 @@ def main():
         meta = json.load(f)
     p, t, l, fell = [], [], [], []
     with open(path) as f:
-        for r in csv.DictReader(f):
+        for r in csv.DictReader(l for l in f if not l.startswith("#")):  # after the provenance lines
             if r["outcome"] != "walking":
                 fell.append(float(r["parameter"]))
                 continue

@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 def load(path):
     with open(path) as f:
-        rows = list(csv.DictReader(f))
+        rows = list(csv.DictReader(l for l in f if not l.startswith("#")))  # after the provenance lines
     if not rows:
         sys.exit(f"{path}: no samples")
     return {k: [float(r[k]) for r in rows] for k in rows[0]}

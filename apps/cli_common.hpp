@@ -60,11 +60,14 @@ struct PlotError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 void plot_with_script(const std::string& script, const std::string& dir, bool json_stdout = false);
-// Where an output came from: the config's path and content hash (FNV-1a, parallel/hash.hpp), the --set
-// overrides, the stridemap version (git describe at build time) and the date (UTC). Every output file
-// records it: JSON under "provenance", CSV as leading "# key: value" comment lines.
-json provenance(const CommonOptions& o);
-std::string provenance_csv_comment(const CommonOptions& o);
+// Where this run's outputs come from: the config's path and content hash (FNV-1a, parallel/hash.hpp),
+// the --set overrides, the stridemap version (git describe at build time) and the date (UTC), fixed
+// when load_config reads the config. Every output file records it: JSON under "provenance"
+// (stamp_json), CSV as leading "# key: value" comment lines (stamp_csv).
+void record_provenance(const CommonOptions& o);  // load_config calls it
+json run_provenance();
+json stamp_json(json j);
+std::string stamp_csv(const std::string& csv);
 // Creates the directory (and parents) if needed.
 void ensure_directory(const std::string& dir);
 

@@ -226,28 +226,48 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   }
 }
 
-json provenance(const CommonOptions& o) {
+namespace {
+json& provenance_of_run() {
+  static json p = nullptr;
+  return p;
+}
+}  // namespace
+
+void record_provenance(const CommonOptions& o) {
   std::ifstream in(o.config_path, std::ios::binary);
   std::ostringstream content;
   content << in.rdbuf();
   char date[32];
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return {{"config", o.config_path},
-          {"config_hash", "fnv1a64:" + fnv1a64_hex(content.str())},
-          {"overrides", o.sets},
-          {"stridemap_version", STRIDEMAP_VERSION},
-          {"date", date}};
+  provenance_of_run() = {{"config", o.config_path},
+                         {"config_hash", "fnv1a64:" + fnv1a64_hex(content.str())},
+                         {"overrides", o.sets},
+                         {"stridemap_version", STRIDEMAP_VERSION},
+                         {"date", date}};
 }
 
-std::string provenance_csv_comment(const CommonOptions& o) {
-  const json p = provenance(o);
+json run_provenance() { return provenance_of_run(); }
+
+json stamp_json(json j) {
+  if (j.is_object() && !provenance_of_run().is_null()) j["provenance"] = provenance_of_run();
+  return j;
+}
+
+std::string stamp_csv(const std::string& csv) {
+  const json& p = provenance_of_run();
+  if (p.is_null()) return csv;
+  auto line = [](std::string s) {  // one comment line whatever the path or value holds
+    for (char& c : s)
+      if (c == '\n' || c == '\r') c = ' ';
+    return s;
+  };
   std::string overrides;
-  for (const auto& s : p["overrides"]) overrides += (overrides.empty() ? "" : " ") + std::string("--set ") + s.get<std::string>();
+  for (const auto& s : p["overrides"]) overrides += (overrides.empty() ? "--set " : " --set ") + s.get<std::string>();
   std::string c;
   for (const char* k : {"config", "config_hash", "stridemap_version", "date"})
-    c += std::string("# ") + k + ": " + p[k].get<std::string>() + "\n";
-  return c + "# overrides: " + (overrides.empty() ? "none" : overrides) + "\n";
+    c += std::string("# ") + k + ": " + line(p[k].get<std::string>()) + "\n";
+  return c + "# overrides: " + (overrides.empty() ? "none" : line(overrides)) + "\n" + csv;
 }
 
 namespace {

@@ -16,7 +16,14 @@ int run_analyze(const CommonOptions& o, const std::string& markdown_path, const 
   opt.fixed_point.segments = shooting.segments;
   opt.fixed_point.slices = shooting.slices;
   const StabilityAnalysis a = analyze_stability(*map, opt);
-  if (!markdown_path.empty()) write_file_atomic(markdown_path, report_markdown(*map, a));
+  if (!markdown_path.empty()) {
+    const json p = run_provenance();
+    write_file_atomic(markdown_path, report_markdown(*map, a) + "\n---\nProvenance: config `" +
+                                         p["config"].get<std::string>() + "` (" + p["config_hash"].get<std::string>() +
+                                         "), overrides: " + (p["overrides"].empty() ? "none" : p["overrides"].dump()) +
+                                         ", stridemap " + p["stridemap_version"].get<std::string>() + ", " +
+                                         p["date"].get<std::string>() + ".\n");
+  }
   if (o.json) {
     std::cout << report_json(*map, a).dump(2) << "\n";
   } else {

@@ -124,11 +124,11 @@ struct Output {
     json j;
     j["fingerprint"] = fingerprint;
     j["branch"] = branch_to_json(b);
-    write_file_atomic(path(name + ".json"), j.dump());
+    write_file_atomic(path(name + ".json"), stamp_json(j).dump());
   }
   void finish(const Branch& b1, const Branch* b2) const {
     checkpoint("branch", b1);
-    write_file_atomic(path("branch.csv"), branch_csv(b1));
+    write_file_atomic(path("branch.csv"), stamp_csv(branch_csv(b1)));
     json bif;
     bif["parameter"] = b1.parameter;
     bif["bifurcations"] = json::array();
@@ -142,9 +142,9 @@ struct Output {
     }
     if (b2) {
       checkpoint("branch_period2", *b2);
-      write_file_atomic(path("branch_period2.csv"), branch_csv(*b2));
+      write_file_atomic(path("branch_period2.csv"), stamp_csv(branch_csv(*b2)));
     }
-    write_file_atomic(path("bifurcations.json"), bif.dump(2));
+    write_file_atomic(path("bifurcations.json"), stamp_json(bif).dump(2));
   }
 };
 

@@ -22,6 +22,7 @@ Config load_config(const CommonOptions& o) {
   Config c = Config::from_file(o.config_path);
   register_input(o.config_path);
   for (const std::string& s : o.sets) c.set(s);
+  record_provenance(o);
   return c;
 }
 

@@ -117,7 +117,7 @@ int run_report(const CommonOptions& o, const std::string& out_dir, const std::ve
   opt.accuracy = true;
   const StabilityAnalysis a = analyze_stability(*map, opt);
   json report = report_json(*map, a);
-  report["provenance"] = provenance(o);
+  report = stamp_json(report);
   json data = {{"report", report},
                {"text_report", report_text(*map, a)},
                {"provenance", report["provenance"]},
@@ -126,7 +126,7 @@ int run_report(const CommonOptions& o, const std::string& out_dir, const std::ve
   if (a.converged) data["cycle"] = gait_animation(*map, a.fixed_point.x);
   const std::string html = out_dir + "/report.html", js = out_dir + "/report.json";
   write_file_atomic(html, report_page(data));
-  write_file_atomic(js, report.dump(2) + "\n");
+  write_file_atomic(js, report.dump(2) + "\n");  // stamped above: the page shows the same provenance
   if (o.json) {
     json j = report;
     j["files"] = {html, js};

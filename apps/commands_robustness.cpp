@@ -221,13 +221,13 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
   if (!out_dir.empty() && complete) {
     ensure_directory(out_dir);
     const std::string base = out_dir + "/" + measure + (mode.empty() ? "" : "_" + mode);
-    write_file_atomic(base + ".csv", mode.empty() ? measure_csv(r) : table_csv(table));
+    write_file_atomic(base + ".csv", stamp_csv(mode.empty() ? measure_csv(r) : table_csv(table)));
     written.push_back(base + ".csv");
     if (mode == "compare") {
-      write_file_atomic(base + "_records.csv", compare_records_csv(table));
+      write_file_atomic(base + "_records.csv", stamp_csv(compare_records_csv(table)));
       written.push_back(base + "_records.csv");
     }
-    write_file_atomic(base + ".json", j.dump(2) + "\n");
+    write_file_atomic(base + ".json", stamp_json(j).dump(2) + "\n");
     written.push_back(base + ".json");
   }
   if (o.json) {

@@ -165,9 +165,9 @@ int run_simulate(const CommonOptions& o, long steps_opt, const std::string& out_
 
   if (!out_dir.empty()) {
     ensure_directory(out_dir);
-    write_file_atomic(out_dir + "/trajectory.csv", traj_csv);
-    write_file_atomic(out_dir + "/steps.csv", steps_csv);
-    write_file_atomic(out_dir + "/summary.json", report.dump(2) + "\n");
+    write_file_atomic(out_dir + "/trajectory.csv", stamp_csv(traj_csv));
+    write_file_atomic(out_dir + "/steps.csv", stamp_csv(steps_csv));
+    write_file_atomic(out_dir + "/summary.json", stamp_json(report).dump(2) + "\n");
   }
   if (o.json) {
     std::cout << report.dump(2) << "\n";

@@ -131,7 +131,7 @@ else
   echo "note: the first stability map finished before the second started"
 fi
 wait "$first" && ok || bad "the first of two concurrent runs failed"
-cmp -s "$tmp/ref/stability_map.csv" "$tmp/two/stability_map.csv" && ok || bad "the first run's map differs from a lone run's"
+same_results "$tmp/ref/stability_map.csv" "$tmp/two/stability_map.csv" && ok || bad "the first run's map differs from a lone run's"
 "$bin" "${smap[@]}" --out "$tmp/two" >/dev/null 2>&1 && ok || bad "a run after the lock was released"
 
 finish

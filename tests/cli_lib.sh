@@ -12,6 +12,20 @@ expect_code() {  # expected_code description command...
 expect_err() {  # substring description
   if grep -q -- "$1" "$tmp/err"; then ok; else bad "$2: stderr lacks '$1': $(head -c 300 "$tmp/err")"; fi
 }
+same_results() {  # FILE1 FILE2: the same results, provenance aside (it names the run: date, --set overrides)
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import json, sys
+def results(path):
+    text = open(path).read()
+    if path.endswith(".json"):
+        j = json.loads(text)
+        if isinstance(j, dict):
+            j.pop("provenance", None)
+        return j
+    return [l for l in text.splitlines() if not l.startswith("# ")]
+sys.exit(0 if results(sys.argv[1]) == results(sys.argv[2]) else 1)
+PY
+}
 finish() {
   echo "$passes passed, $fails failed"
   [ "$fails" = 0 ]

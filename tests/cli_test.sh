@@ -84,7 +84,7 @@ expect_err "ground.slope" "continue suggestion"; [ ! -e "$tmp/c0" ] && ok || bad
 expect_code 0 "continue straight" "$bin" continue "$data/compass_gait.yaml" --param ground.slope --to 0.07 --out "$tmp/c1"
 expect_code 0 "continue part" "$bin" continue "$data/compass_gait.yaml" --param ground.slope --to 0.07 --max-points 4 --out "$tmp/c2"
 expect_code 0 "continue resume" "$bin" continue "$data/compass_gait.yaml" --param ground.slope --to 0.07 --out "$tmp/c2"
-cmp -s "$tmp/c1/branch.csv" "$tmp/c2/branch.csv" && ok || bad "resumed branch differs from the uninterrupted one"
+same_results "$tmp/c1/branch.csv" "$tmp/c2/branch.csv" && ok || bad "resumed branch differs from the uninterrupted one"
 expect_code 2 "orbit-diagram bad key" "$bin" orbit-diagram "$data/compass_gait.yaml" --param ground.slop --from 0 --to 0.1 --out "$tmp/o0"
 [ ! -e "$tmp/o0" ] && ok || bad "orbit-diagram wrote despite bad key"
 expect_code 2 "stability-map bad axis" "$bin" stability-map "$data/compass_gait.yaml" --x ground.slope:0:0.1 --y model.a:0.4:0.6:2
@@ -102,13 +102,43 @@ expect_code 0 "stability-map --boundaries" "$bin" stability-map "$data/compass_g
 pid=$!; sleep 0.4; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 [ ! -e "$tmp/od2/orbit.csv" ] && [ -e "$tmp/od2/.journal-orbit.jsonl" ] && ok || echo "note: orbit-diagram finished before the kill"
 "$bin" orbit-diagram "$data/compass_gait.yaml" --param ground.slope --from 0.06 --to 0.09 --n 24 --out "$tmp/od2" >/dev/null
-cmp -s "$tmp/od1/orbit.csv" "$tmp/od2/orbit.csv" && ok || bad "resumed orbit diagram differs"
+same_results "$tmp/od1/orbit.csv" "$tmp/od2/orbit.csv" && ok || bad "resumed orbit diagram differs"
 [ ! -e "$tmp/od2/.journal-orbit.jsonl" ] && ok || bad "journal left after a finished orbit diagram"
 "$bin" stability-map "$data/compass_gait.yaml" --x ground.slope:0.03:0.09:5 --y model.hip_mass:6:14:5 --out "$tmp/sm1" >/dev/null
 "$bin" stability-map "$data/compass_gait.yaml" --x ground.slope:0.03:0.09:5 --y model.hip_mass:6:14:5 --out "$tmp/sm2" >/dev/null &
 pid=$!; sleep 0.3; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 "$bin" stability-map "$data/compass_gait.yaml" --x ground.slope:0.03:0.09:5 --y model.hip_mass:6:14:5 --out "$tmp/sm2" >/dev/null
-cmp -s "$tmp/sm1/stability_map.csv" "$tmp/sm2/stability_map.csv" && ok || bad "resumed stability map differs"
+same_results "$tmp/sm1/stability_map.csv" "$tmp/sm2/stability_map.csv" && ok || bad "resumed stability map differs"
 expect_code 2 "journal of another run" bash -c "mkdir -p '$tmp/sm3' && printf '{\"fingerprint\":\"x\"}\n' > '$tmp/sm3/.journal-stability-map.jsonl' && '$bin' stability-map '$data/compass_gait.yaml' --x ground.slope:0.03:0.09:3 --y model.hip_mass:6:14:2 --out '$tmp/sm3'"
+
+# provenance of output files: the config's content hash (FNV-1a 64, recomputed here), the overrides, a
+# version and a date, in JSON and as the CSV's leading comment lines
+/usr/bin/python3 - "$data/compass_gait.yaml" "$tmp/sm1/stability_map.json" "$tmp/sm1/stability_map.csv" <<'PY' && ok || bad "provenance of stability-map outputs"
+import json, sys
+h = 0xcbf29ce484222325
+for b in open(sys.argv[1], "rb").read():
+    h = ((h ^ b) * 0x100000001b3) % (1 << 64)
+p = json.load(open(sys.argv[2]))["provenance"]
+assert p["config_hash"] == "fnv1a64:%016x" % h and p["config"] == sys.argv[1] and p["overrides"] == [], p
+assert p["stridemap_version"] and p["date"].endswith("Z"), p
+head = [l for l in open(sys.argv[3]) if l.startswith("# ")]
+assert "# config_hash: fnv1a64:%016x\n" % h in head and "# overrides: none\n" in head, head
+PY
+# stridemap report: a page and its JSON; --json is one document; a bad --include writes nothing
+expect_code 0 "report --json" "$bin" report "$data/compass_gait.yaml" --out "$tmp/rep" --include "$tmp/sm1" --json --set ground.slope=0.06
+/usr/bin/python3 - "$tmp/out" "$tmp/rep" <<'PY' && ok || bad "report outputs"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["verdict"] == "stable" and j["provenance"]["overrides"] == ["ground.slope=0.06"], j.get("provenance")
+a = j["accuracy"]
+assert a["computed"] and len(a["fixed_point_change"]) == 4 and max(a["multiplier_change"]) < 1e-6, a
+page = open(sys.argv[2] + "/report.html").read()
+assert page.count("<script") == 2 and "http://" not in page and "https://" not in page   # no network at view time
+PY
+expect_code 2 "report, missing --include" "$bin" report "$data/compass_gait.yaml" --out "$tmp/rep2" --include "$tmp/nope"
+expect_err "--include" "report names --include"
+[ ! -e "$tmp/rep2" ] && ok || bad "report with a bad --include wrote its folder"
+expect_code 2 "report, --include of no known output" "$bin" report "$data/compass_gait.yaml" --out "$tmp/rep2" --include "$tmp"
+[ ! -e "$tmp/rep2" ] && ok || bad "report with an unknown --include wrote its folder"
 
 finish

@@ -25,14 +25,14 @@ sm --out "$tmp/s1" >/dev/null
 expect_code 4 "stability-map, budget" sm --out "$tmp/s2" --set budget.map_evaluations=300
 [ -s "$tmp/s2/.journal-stability-map.jsonl" ] && [ ! -e "$tmp/s2/stability_map.csv" ] && ok || bad "budget-stopped map kept no journal"
 expect_code 0 "stability-map resumed" sm --out "$tmp/s2"
-cmp -s "$tmp/s1/stability_map.csv" "$tmp/s2/stability_map.csv" && ok || bad "resumed stability map differs"
+same_results "$tmp/s1/stability_map.csv" "$tmp/s2/stability_map.csv" && ok || bad "resumed stability map differs"
 
 # a write error mid-run (file-size limit): the command says what failed, the journal keeps what was
 # done and a rerun without the limit resumes to the uninterrupted result
 expect_code 3 "stability-map under ulimit -f" bash -c "ulimit -f 2; trap '' XFSZ; '$bin' stability-map '$data/compass_gait.yaml' --x ground.slope:0.03:0.09:5 --y model.hip_mass:6:14:5 --threads 1 --out '$tmp/f'"
 expect_err "journal" "write error names the journal"
 expect_code 0 "stability-map resumed after a write error" sm --out "$tmp/f"
-cmp -s "$tmp/s1/stability_map.csv" "$tmp/f/stability_map.csv" && ok || bad "stability map resumed after a write error differs"
+same_results "$tmp/s1/stability_map.csv" "$tmp/f/stability_map.csv" && ok || bad "stability map resumed after a write error differs"
 
 # degenerate models: a nanometre compass-gait leg is out of bounds; a passive walker on level ground
 # converging to a vanishing step is flagged as not a gait

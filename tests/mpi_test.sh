@@ -17,7 +17,7 @@ for m in survival push_limit mfpt; do
     && ok || bad "$m, one process"
   "${mpi[@]}" "$bin" robustness "$data/compass_gait.yaml" --measure $m --threads 1 --out "$tmp/two" "${args[@]}" \
     >"$tmp/out" 2>&1 && ok || bad "$m, 2 ranks: $(head -c 400 "$tmp/out")"
-  for f in $m.csv $m.json; do cmp -s "$tmp/one/$f" "$tmp/two/$f" && ok || bad "$f differs between 1 process and 2 ranks"; done
+  for f in $m.csv $m.json; do same_results "$tmp/one/$f" "$tmp/two/$f" && ok || bad "$f differs between 1 process and 2 ranks"; done
 done
 # along a continued branch and side by side: the same tables from 2 ranks
 for mode in along compare; do
@@ -32,7 +32,7 @@ for mode in along compare; do
     >"$tmp/out" 2>&1 && ok || bad "$mode, 2 ranks: $(head -c 400 "$tmp/out")"
   m=${extra[1]}
   for f in ${m}_$mode.csv ${m}_$mode.json; do
-    cmp -s "$tmp/one_$mode/$f" "$tmp/two_$mode/$f" && ok || bad "$f differs between 1 process and 2 ranks"
+    same_results "$tmp/one_$mode/$f" "$tmp/two_$mode/$f" && ok || bad "$f differs between 1 process and 2 ranks"
   done
 done
 # each rank journals to its own file; a rerun resumes from them and computes nothing
@@ -41,5 +41,5 @@ ls "$tmp/two"/survival.survival.journal.rank0of2 "$tmp/two"/survival.survival.jo
 "${mpi[@]}" "$bin" robustness "$data/compass_gait.yaml" --measure survival --threads 1 --out "$tmp/two" \
   --set disturbance.terrain.height_sd=0.002 --set robustness.samples=9 --set robustness.steps=10 >/dev/null 2>"$tmp/err" \
   && grep -q " 0 samples computed" "$tmp/err" && ok || bad "rerun under MPI did not resume: $(cat "$tmp/err")"
-cmp -s "$tmp/one/survival.csv" "$tmp/two/survival.csv" && ok || bad "resumed CSV differs"
+same_results "$tmp/one/survival.csv" "$tmp/two/survival.csv" && ok || bad "resumed CSV differs"
 finish

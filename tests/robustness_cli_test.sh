@@ -58,7 +58,7 @@ kill_and_resume() {
   fi
   local f
   for f in "$@"; do
-    cmp -s "$tmp/${name}_full/$f" "$tmp/${name}_killed/$f" && ok || bad "$name: $f after kill and resume differs"
+    same_results "$tmp/${name}_full/$f" "$tmp/${name}_killed/$f" && ok || bad "$name: $f after kill and resume differs"
   done
 }
 run=("$bin" robustness "$data/controlled_spline.yaml" --measure survival --threads 2
@@ -84,14 +84,14 @@ for f in push_map.png push_map.svg basin.png; do [ -s "$tmp/fig/$f" ] && ok || b
   --set disturbance.height.change=0 --set disturbance.terrain.height_sd=0 --set disturbance.slope.change=0 \
   >/dev/null 2>&1 && ok || bad "simulate with a zero disturbance"
 for f in trajectory.csv steps.csv summary.json; do
-  cmp -s "$tmp/sim0/$f" "$tmp/simz/$f" && ok || bad "simulate: a zero disturbance changes $f"
+  same_results "$tmp/sim0/$f" "$tmp/simz/$f" && ok || bad "simulate: a zero disturbance changes $f"
 done
 "$bin" simulate "$data/compass_gait.yaml" --steps 6 --out "$tmp/simh" --set disturbance.height.change=-0.01 \
   --set disturbance.height.step=1 >/dev/null 2>&1 && ok || bad "simulate with a step down"
 /usr/bin/python3 - "$tmp/sim0/steps.csv" "$tmp/simh/steps.csv" <<'PY' && ok || bad "simulate: the step down is not applied at step 1"
 import csv, sys
-a = list(csv.DictReader(open(sys.argv[1])))
-b = list(csv.DictReader(open(sys.argv[2])))
+a = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("# ")))
+b = list(csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith("# ")))
 assert "ground_height" not in a[0] and float(b[1]["ground_height"]) == -0.01 and float(b[0]["ground_height"]) == 0
 assert a[0]["q_stance_plus"] == b[0]["q_stance_plus"]           # step 0 is not disturbed
 assert abs(float(a[1]["q_stance_plus"]) - float(b[1]["q_stance_plus"])) > 1e-4
@@ -142,11 +142,11 @@ along=(--measure push_limit --set "robustness.directions=[forward]" --set "robus
 "$bin" robustness "$data/compass_gait.yaml" "${along[@]}" --set robustness.along.key=ground.slope \
   --set robustness.along.from=0.04 --set robustness.along.to=0.06 --set robustness.along.count=3 --out "$tmp/along_keys" \
   >/dev/null 2>&1 && ok || bad "push_limit along by config keys"
-cmp -s "$tmp/along/push_limit_along.csv" "$tmp/along_keys/push_limit_along.csv" && ok \
+same_results "$tmp/along/push_limit_along.csv" "$tmp/along_keys/push_limit_along.csv" && ok \
   || bad "--along and the robustness.along keys differ"
 /usr/bin/python3 - "$tmp/along/push_limit_along.csv" <<'PY' && ok || bad "push_limit_along.csv"
 import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("# ")))
 assert [float(r["param"]) for r in rows] == [0.04, 0.05, 0.06], rows
 assert all(r["status"] == "ok" and float(r["forward_min"]) > 0 for r in rows)
 assert float(rows[0]["cycle_spectral_radius"]) < 1
@@ -158,11 +158,11 @@ PY
   || bad "--compare"
 /usr/bin/python3 - "$tmp/cmp/survival_compare.csv" "$tmp/cmp/survival_compare_records.csv" <<'PY' && ok || bad "survival_compare.csv"
 import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("# ")))
 assert [r["config"].split("/")[-1] for r in rows] == ["controlled_spline.yaml", "passive_3d.yaml"], rows
 assert float(rows[0]["survival_fraction"]) == 1 and float(rows[1]["survival_fraction"]) == 0
 assert rows[0]["stable"] == "1" and rows[1]["stable"] == "0"   # passive 3D: its cycle is unstable
-recs = list(csv.DictReader(open(sys.argv[2])))
+recs = list(csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith("# ")))
 assert len(recs) == 8 and {r["config"].split("/")[-1] for r in recs} == {"controlled_spline.yaml", "passive_3d.yaml"}
 PY
 /usr/bin/python3 "$src/analysis/plot_robustness.py" "$tmp/along" >/dev/null && ok || bad "plot along"

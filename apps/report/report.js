@@ -1,5 +1,5 @@
 // The stridemap report page: draws everything from the JSON document the command inlines
-// (<script id="stridemap-data">, written by apps/commands_report.cpp): the verdict and stability report
+// (the script element "stridemap-data", written by apps/commands_report.cpp): the verdict and stability report
 // with the accuracy of each figure, the walker animated over its limit cycle (3D for biped3d with an
 // orbiting camera, planar otherwise), phase portraits, torques, multipliers on the unit circle, and the
 // sections of included output folders. Hand-written canvas drawing, no libraries, no network.
