@@ -13,6 +13,7 @@ add_executable(stridemap_tests
   test_continuation.cpp
   test_bifurcation_curves.cpp
   test_parallel.cpp
+  test_report.cpp
 )
 target_link_libraries(stridemap_tests PRIVATE stridemap GTest::gtest_main)
 target_compile_definitions(stridemap_tests PRIVATE STRIDEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
