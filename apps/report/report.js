@@ -266,7 +266,7 @@
     const cs = Math.cos(sl), sn = Math.sin(sl);
     // ground frame (x downhill along the slope, z its normal) -> world (horizontal forward, left, vertical up)
     const world = (p) => [p[0] * cs + p[2] * sn, p[1], -p[0] * sn + p[2] * cs];
-    let az = -0.35, el3 = 0.32, playing = true, tau = 0, last = null, drag = null;
+    let az = -0.75, el3 = 0.32, playing = true, tau = 0, last = null, drag = null;
     const stepOf = (i) => cyc.step[i];
     function at(time) {  // interpolated sample at `time` (any time: strides repeat by a translation)
       const k = Math.floor(time / T), r = time - k * T;
