@@ -56,7 +56,7 @@ json read_included_folder(const std::string& dir) {
   else if (files.contains("orbit.json")) kind = "orbit-diagram";
   else
     for (const auto& [name, j] : files.items())
-      if (j.is_object() && j.contains("measure") && j.contains("records")) kind = "robustness";
+      if (j.is_object() && j.contains("measure") && (j.contains("records") || j.contains("rows"))) kind = "robustness";
   if (kind.empty())
     throw ConfigError("--include " + dir + ": no output of continue (branch.json), stability-map (stability_map.json), "
                       "orbit-diagram (orbit.json) or robustness (MEASURE.json) found there");

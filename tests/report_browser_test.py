@@ -134,9 +134,13 @@ def check_page(browser, html, shots, name):
     for f in figures:
         if f["inked"] < 200:
             failures.append("figure %s is blank (%d inked samples)" % (f["id"] or "?", f["inked"]))
-    rect = browser.send("Runtime.evaluate", {"expression": "(() => { const r = document.getElementById('animation')"
-                                             ".getBoundingClientRect(); return [r.x, r.y + window.scrollY, r.width, r.height]; })()",
-                                             "returnByValue": True}, session=s)["result"]["value"]
+    rect = browser.send("Runtime.evaluate", {"expression": "(() => { const a = document.getElementById('animation'); "
+                                             "if (!a) return null; const r = a.getBoundingClientRect(); "
+                                             "return [r.x, r.y + window.scrollY, r.width, r.height]; })()",
+                                             "returnByValue": True}, session=s)["result"].get("value")
+    if not rect:
+        failures.append("no animation on the page")
+        rect = [0, 0, 1280, 800]
     clip = {"x": rect[0], "y": rect[1], "width": rect[2], "height": rect[3], "scale": 1}
     a = browser.send("Page.captureScreenshot", {"format": "png", "clip": clip}, session=s)["data"]
     time.sleep(0.6)

@@ -28,7 +28,7 @@
     t.append(el("tr", {}, ...head.map((h) => el("th", { text: h }))));
     for (const r of rows)
       t.append(el("tr", {}, ...r.map((c, i) => el("td", { text: c, class: errCols && errCols.includes(i) ? "err" : "" }))));
-    return t;
+    return el("div", { class: "tablewrap" }, t);  // a wide table scrolls, the page does not
   }
   function section(title, parent) {
     const s = el("section");
@@ -491,7 +491,7 @@
                { x: tv.map((m) => m.re), y: tv.map((m) => m.im), line: false, marker: "cross", size: 4, color: C.grey, label: "trivial (structural)",
                  info: (i) => info(tv[i], "trivial")() }],
       caption: "Exact multipliers (filled) and finite-difference ones (rings) coincide to " + sci(R.exact_vs_finite_difference || 0) +
-        "; inside the unit circle: stable. The trivial ones are zero by construction (" + R.trivial_explanation + ")." });
+        "; all inside the unit circle is a stable cycle (here: " + R.verdict + ", spectral radius " + num(R.spectral_radius) + "). The trivial ones are zero by construction (" + R.trivial_explanation + ")." });
   }
 
   // ---------- included output folders ----------
@@ -589,10 +589,25 @@
         caption: "Step lengths of the last iterates at each parameter value; one value: period 1, two: period 2, a band: chaos or quasi-periodicity." });
     } else {
       for (const [name, j] of Object.entries(f)) {
+        if (j.measure && j.columns && j.rows) {  // --along or --compare: one row per parameter value or config
+          s.append(el("h3", { text: j.measure + " (" + name + ")" }));
+          const cell = (x) => (typeof x === "number" ? num(x) : x === null || x === undefined ? "" : typeof x === "object" ? JSON.stringify(x) : String(x));
+          s.append(table(j.columns, j.rows.slice(0, 60).map((r) => j.columns.map((c, k) => cell(Array.isArray(r) ? r[k] : r[c])))));
+          continue;
+        }
         if (!j.measure || !j.records) continue;
         const recs = j.records;
         s.append(el("h3", { text: j.measure + " (" + name + ")" }));
-        if (recs.length && recs[0].survived !== undefined) {
+        if (recs.length && typeof recs[0].survived === "boolean" && recs[0].magnitude !== undefined && recs[0].phase !== undefined) {
+          // push map: each push (phase, magnitude) survived or not
+          const grp = [true, false].map((sv) => recs.filter((r) => r.survived === sv));
+          Plot(s, { id: "push_map_" + figures.length, width: 640, height: 400, title: "pushes survived and fallen",
+            xlabel: "phase of the step (fraction of the step time)", ylabel: "push magnitude [N s]", xname: "phase", yname: "push",
+            series: grp.map((g, k) => ({ x: g.map((r) => r.phase), y: g.map((r) => r.magnitude), line: false,
+              marker: k === 0 ? "dot" : "cross", color: k === 0 ? C.green : C.red, label: k === 0 ? "survived" : "fell",
+              info: (i) => (k === 0 ? "survived" : "fell: " + g[i].outcome) + "\nphase " + num(g[i].phase, 3) + "\npush " + num(g[i].magnitude) + " N s" })) });
+        }
+        if (recs.length && typeof recs[0].survived === "number") {  // push limit: the largest push survived
           const dirs = [...new Set(recs.map((r) => r.direction))];
           const ok = recs.every((r) => r.survived > 0);
           Plot(s, { id: "robustness_" + figures.length, width: 640, height: 400, ylog: ok, title: "largest push survived",
