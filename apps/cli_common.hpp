@@ -53,7 +53,8 @@ void discard_output();
 void check_output_file(const std::string& option, const std::string& path);
 // Writes `content` to `path` atomically: mkstemp in its folder, fsync, rename; never onto an input.
 void write_file_atomic(const std::string& path, const std::string& content);
-// Runs analysis/SCRIPT DIR with a python3 that imports matplotlib, by argument vector (no shell);
+// Runs analysis/SCRIPT ARG (an output folder, or a file in it) with a python3 that imports matplotlib,
+// by argument vector (no shell);
 // with `json_stdout` the script's stdout goes to stderr. A plot that fails throws PlotError (main:
 // exit 3 with the reason; the data files are already written).
 struct PlotError : std::runtime_error {
@@ -68,6 +69,8 @@ void record_provenance(const CommonOptions& o);  // load_config calls it
 json run_provenance();
 json stamp_json(json j);
 std::string stamp_csv(const std::string& csv);
+// Samples along a trajectory (ReturnMap::trajectory, TrajectoryRecorder) as CSV: a header, 12 digits.
+std::string samples_csv(const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows);
 // Creates the directory (and parents) if needed.
 void ensure_directory(const std::string& dir);
 
@@ -94,7 +97,9 @@ struct ShootingChoice {
   std::string segments = "mode";  // multiple shooting: per mode or per step
   int slices = 1;                 // multiple shooting: time slices per mode
 };
-int run_analyze(const CommonOptions& o, const std::string& markdown_path, const ShootingChoice& shooting);
+// With out_dir: DIR/report.json and DIR/trajectory.csv (the cycle's samples); with plot, their figures.
+int run_analyze(const CommonOptions& o, const std::string& markdown_path, const ShootingChoice& shooting,
+                const std::string& out_dir = "", bool plot = false);
 int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads,
                    const std::string& along = "", const std::vector<std::string>& compare = {}, bool plot = false);
 int run_continue(const CommonOptions& o, const std::string& key, double from, double to, long max_points,

@@ -270,6 +270,18 @@ std::string stamp_csv(const std::string& csv) {
   return c + "# overrides: " + (overrides.empty() ? "none" : line(overrides)) + "\n" + csv;
 }
 
+std::string samples_csv(const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows) {
+  std::ostringstream o;
+  o.precision(12);
+  for (size_t i = 0; i < columns.size(); ++i) o << (i ? "," : "") << columns[i];
+  o << "\n";
+  for (const auto& row : rows) {
+    for (size_t i = 0; i < row.size(); ++i) o << (i ? "," : "") << row[i];
+    o << "\n";
+  }
+  return o.str();
+}
+
 namespace {
 
 // Runs argv (no shell); the child's stdout goes to our stderr when `stdout_to_stderr`. Returns the exit status or -1.

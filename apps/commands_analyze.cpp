@@ -6,9 +6,12 @@
 
 namespace stridemap::cli {
 
-int run_analyze(const CommonOptions& o, const std::string& markdown_path, const ShootingChoice& shooting) {
+int run_analyze(const CommonOptions& o, const std::string& markdown_path, const ShootingChoice& shooting,
+                const std::string& out_dir, bool plot) {
   const Config c = load_config(o);
+  if (plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
   if (!markdown_path.empty()) check_output_file("--markdown", markdown_path);  // before the analysis, not after
+  prepare_output(out_dir);
   std::unique_ptr<ReturnMap> map = make_return_map(c);
   AnalyzeOptions opt;
   opt.accuracy = true;  // the digits printed come with their estimated error
@@ -24,10 +27,23 @@ int run_analyze(const CommonOptions& o, const std::string& markdown_path, const 
                                          ", stridemap " + p["stridemap_version"].get<std::string>() + ", " +
                                          p["date"].get<std::string>() + ".\n");
   }
+  if (!out_dir.empty()) {
+    write_file_atomic(out_dir + "/report.json", stamp_json(report_json(*map, a)).dump(2) + "\n");
+    if (a.converged) {  // one map evaluation along the cycle, for its phase portraits and torques
+      std::vector<std::string> cols;
+      std::vector<std::vector<double>> rows;
+      map->trajectory(a.fixed_point.x, opt.sample_dt, cols, rows);
+      write_file_atomic(out_dir + "/trajectory.csv", stamp_csv(samples_csv(cols, rows)));
+    }
+  }
   if (o.json) {
     std::cout << report_json(*map, a).dump(2) << "\n";
   } else {
     std::cout << report_text(*map, a);
+  }
+  if (plot) {
+    plot_with_script("plot_multipliers.py", out_dir + "/report.json", o.json);
+    if (a.converged) plot_with_script("plot_phase.py", out_dir, o.json);
   }
   return 0;
 }
@@ -35,13 +51,16 @@ int run_analyze(const CommonOptions& o, const std::string& markdown_path, const 
 void add_analyze_command(CLI::App& app, int& exit_code) {
   struct Args {
     CommonOptions common;
-    std::string md_path;
+    std::string md_path, out;
+    bool plot = false;
     ShootingChoice shooting;
   };
   auto a = std::make_shared<Args>();
   auto* sub = app.add_subcommand("analyze", "limit cycle, Floquet multipliers and stability report");
   add_common(sub, a->common);
   sub->add_option("--markdown", a->md_path, "also write the report as Markdown to this file");
+  sub->add_option("--out", a->out, "directory for report.json and trajectory.csv (the cycle's samples)");
+  sub->add_flag("--plot", a->plot, "also draw the multipliers and the cycle's phase portraits and torques of DIR");
   sub->add_option("--method", a->shooting.method, "fixed-point method: single | multiple (shooting)")
       ->check(CLI::IsMember({"single", "multiple"}));
   sub->add_option("--segments", a->shooting.segments,
@@ -54,7 +73,7 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
       if (a->shooting.method == "single") throw ConfigError("--segments/--slices: need --method multiple");
       a->shooting.method = "multiple";
     }
-    exit_code = run_analyze(a->common, a->md_path, a->shooting);
+    exit_code = run_analyze(a->common, a->md_path, a->shooting, a->out, a->plot);
   });
 }
 

@@ -42,17 +42,7 @@ json step_json(const StepResult<N>& s, long index) {
   return j;
 }
 
-std::string csv(const TrajectoryRecorder& rec) {
-  std::ostringstream o;
-  o.precision(12);
-  for (size_t i = 0; i < rec.columns.size(); ++i) o << (i ? "," : "") << rec.columns[i];
-  o << "\n";
-  for (const auto& row : rec.rows) {
-    for (size_t i = 0; i < row.size(); ++i) o << (i ? "," : "") << row[i];
-    o << "\n";
-  }
-  return o.str();
-}
+std::string csv(const TrajectoryRecorder& rec) { return samples_csv(rec.columns, rec.rows); }
 
 }  // namespace
 
@@ -208,6 +198,7 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
     CommonOptions common;
     long steps = -1;
     std::string out_dir;
+    bool plot = false;
   };
   auto a = std::make_shared<Args>();
   auto* sub = app.add_subcommand("simulate", "simulate steps of a walking model; writes trajectory and step CSVs");
@@ -215,7 +206,12 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   // the bounds of simulate.steps; -1 (not given) means the config's count
   sub->add_option("--steps", a->steps, "number of steps (default: simulate.steps)")->check(CLI::Range(1L, 10000000L));
   sub->add_option("--out", a->out_dir, "output directory for trajectory.csv, steps.csv, summary.json");
-  sub->callback([a, &exit_code] { exit_code = run_simulate(a->common, a->steps, a->out_dir); });
+  sub->add_flag("--plot", a->plot, "also draw phase portraits and torques of DIR (analysis/plot_phase.py)");
+  sub->callback([a, &exit_code] {
+    if (a->plot && a->out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
+    exit_code = run_simulate(a->common, a->steps, a->out_dir);
+    if (a->plot) plot_with_script("plot_phase.py", a->out_dir, a->common.json);
+  });
 }
 
 }  // namespace stridemap::cli
