@@ -122,7 +122,12 @@ target_include_directories(stridemap_cli PRIVATE ${STRIDEMAP_GENERATED_DIR})
 set_target_properties(stridemap_cli PROPERTIES OUTPUT_NAME stridemap)
 target_link_libraries(stridemap_cli PRIVATE stridemap nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(stridemap_cli PRIVATE -Wall -Wextra)
-target_compile_definitions(stridemap_cli PRIVATE STRIDEMAP_ANALYSIS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/analysis")
+# --plot's scripts: installed under DATADIR/stridemap/analysis, found from the installed command by
+# this path relative to its own folder; a command in the build tree uses the source tree's.
+include(GNUInstallDirs)
+file(RELATIVE_PATH STRIDEMAP_ANALYSIS_FROM_BIN /p/${CMAKE_INSTALL_BINDIR} /p/${CMAKE_INSTALL_DATADIR}/stridemap/analysis)
+target_compile_definitions(stridemap_cli PRIVATE STRIDEMAP_ANALYSIS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/analysis"
+                           STRIDEMAP_ANALYSIS_FROM_BIN="${STRIDEMAP_ANALYSIS_FROM_BIN}")
 # `stridemap robustness` across MPI ranks (OpenMPI from Debian); the library itself knows no MPI.
 find_package(MPI COMPONENTS CXX QUIET)
 include(CMakeDependentOption)
@@ -132,10 +137,11 @@ if(STRIDEMAP_WITH_MPI)
   target_compile_definitions(stridemap_cli PRIVATE STRIDEMAP_HAVE_MPI)
 endif()
 
-include(GNUInstallDirs)
 install(TARGETS stridemap EXPORT stridemapTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS stridemap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY analysis/ DESTINATION ${CMAKE_INSTALL_DATADIR}/stridemap/analysis FILES_MATCHING PATTERN "*.py")
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/stridemap/data)
 install(DIRECTORY include/stridemap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT stridemapTargets NAMESPACE stridemap:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stridemap)
 include(CMakePackageConfigHelpers)

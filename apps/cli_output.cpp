@@ -320,11 +320,24 @@ std::string find_python() {
   return {};
 }
 
+// The folder of the plot scripts: DATADIR/stridemap/analysis beside an installed command (found from
+// /proc/self/exe), else the source tree's (a command run from its build folder).
+std::string analysis_dir(const std::string& script) {
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0) {
+    exe[n] = '\0';
+    const std::string installed = parent_of(exe) + "/" + STRIDEMAP_ANALYSIS_FROM_BIN;
+    if (access((installed + "/" + script).c_str(), R_OK) == 0) return installed;
+  }
+  return STRIDEMAP_ANALYSIS_DIR;
+}
+
 }  // namespace
 
 void plot_with_script(const std::string& script, const std::string& dir, bool json_stdout) {
   const std::string python = find_python();
-  const std::string path = std::string(STRIDEMAP_ANALYSIS_DIR) + "/" + script;
+  const std::string path = analysis_dir(script) + "/" + script;
   if (python.empty()) throw PlotError("no python3 with matplotlib (/usr/bin/python3 or on PATH) for " + path);
   // With --json, stdout is one JSON document: the script's chatter goes to stderr.
   const int status = spawn_wait({python, path, dir}, json_stdout);

@@ -19,7 +19,8 @@ add_executable(fuzz_cli_args fuzz_cli_args.cpp ${STRIDEMAP_COMMAND_SOURCES})
 target_link_libraries(fuzz_cli_args PRIVATE stridemap nlohmann_json::nlohmann_json CLI11::CLI11)
 add_dependencies(fuzz_cli_args stridemap_generated)
 target_include_directories(fuzz_cli_args PRIVATE ${STRIDEMAP_GENERATED_DIR})
-target_compile_definitions(fuzz_cli_args PRIVATE STRIDEMAP_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis")
+target_compile_definitions(fuzz_cli_args PRIVATE STRIDEMAP_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis"
+                           STRIDEMAP_ANALYSIS_FROM_BIN="${STRIDEMAP_ANALYSIS_FROM_BIN}")
 target_compile_options(fuzz_cli_args PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_cli_args PRIVATE -fsanitize=fuzzer)
 
