@@ -126,6 +126,9 @@ int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, co
                        return true;
                      });
   long next_column = static_cast<long>(done.size());
+  if (!done.empty())
+    std::fprintf(stderr, "stridemap orbit-diagram: resumed %zu of %d columns from the journal in %s\n", done.size(), opt.n,
+                 out_dir.c_str());
   const auto cols = orbit_diagram(c, opt, terminal_progress("orbit diagram"), &done, [&](const OrbitDiagramColumn& col) {
     journal.append(next_column++, column_to_json(col));
   });
@@ -193,6 +196,9 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
                        done.insert(done.end(), cells.begin(), cells.end());
                        return true;
                      });
+  if (!done.empty())
+    std::fprintf(stderr, "stridemap stability-map: resumed %zu of %d cells from the journal in %s\n", done.size(),
+                 ax.n * ay.n, out_dir.c_str());
   const auto cells = stability_map(c, ax, ay, threads, terminal_progress("stability map"), &done,
                                    [&](int row, const std::vector<StabilityCell>& rc) {
                                      json arr = json::array();
