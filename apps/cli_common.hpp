@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <memory>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -57,9 +58,24 @@ int report_failure(const std::exception_ptr& failure);
 void check_output_file(const std::string& option, const std::string& path);
 // Writes `content` to `path` atomically: mkstemp in its folder, fsync, rename; never onto an input.
 void write_file_atomic(const std::string& path, const std::string& content);
-// Runs analysis/SCRIPT DIR with a python3 that imports matplotlib, by argument vector (no shell);
-// with `json_stdout` the script's stdout goes to stderr. A failure is reported, not fatal.
+// Runs analysis/SCRIPT ARG (an output folder, or a file in it) with a python3 that imports matplotlib,
+// by argument vector (no shell);
+// with `json_stdout` the script's stdout goes to stderr. A plot that fails throws PlotError (main:
+// exit 3 with the reason; the data files are already written).
+struct PlotError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 void plot_with_script(const std::string& script, const std::string& dir, bool json_stdout = false);
+// Where this run's outputs come from: the config's path and content hash (FNV-1a, parallel/hash.hpp),
+// the --set overrides, the stridemap version (git describe at build time) and the date (UTC), fixed
+// when load_config reads the config. Every output file records it: JSON under "provenance"
+// (stamp_json), CSV as leading "# key: value" comment lines (stamp_csv).
+void record_provenance(const CommonOptions& o);  // load_config calls it
+json run_provenance();
+json stamp_json(json j);
+std::string stamp_csv(const std::string& csv);
+// Samples along a trajectory (ReturnMap::trajectory, TrajectoryRecorder) as CSV: a header, 12 digits.
+std::string samples_csv(const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows);
 // Creates the directory (and parents) if needed.
 void ensure_directory(const std::string& dir);
 
@@ -74,6 +90,7 @@ void add_continue_command(CLI::App& app, int& exit_code);
 void add_curve_command(CLI::App& app, int& exit_code);
 void add_robustness_command(CLI::App& app, int& exit_code);
 void add_keys_command(CLI::App& app, int& exit_code);
+void add_report_command(CLI::App& app, int& exit_code);
 
 int run_model(const CommonOptions& o, const std::string& q, const std::string& qd, const std::string& side);
 int run_impact(const CommonOptions& o, const std::string& q, const std::string& qd, const std::string& side,
@@ -86,7 +103,9 @@ struct ShootingChoice {
   std::string segments = "mode";  // multiple shooting: per mode or per step
   int slices = 1;                 // multiple shooting: time slices per mode
 };
-int run_analyze(const CommonOptions& o, const std::string& markdown_path, const ShootingChoice& shooting);
+// With out_dir: DIR/report.json and DIR/trajectory.csv (the cycle's samples); with plot, their figures.
+int run_analyze(const CommonOptions& o, const std::string& markdown_path, const ShootingChoice& shooting,
+                const std::string& out_dir = "", bool plot = false);
 int run_robustness(const CommonOptions& o, const std::string& measure, const std::string& out_dir, int threads,
                    const std::string& along = "", const std::vector<std::string>& compare = {}, bool plot = false);
 int run_continue(const CommonOptions& o, const std::string& key, double from, double to, long max_points,

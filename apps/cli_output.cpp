@@ -14,6 +14,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <utility>
@@ -22,6 +24,8 @@
 #include "stridemap/parallel/resource_error.hpp"
 #include "stridemap/returnmap/compute_budget.hpp"
 #include "stridemap/robustness/walker.hpp"
+#include "stridemap/parallel/hash.hpp"
+#include "version.hpp"  // generated: STRIDEMAP_VERSION from git describe
 
 extern char** environ;
 
@@ -208,6 +212,9 @@ int report_failure(const std::exception_ptr& failure) {
     discard_output();
     std::cerr << "stridemap: resources: out of memory; use fewer threads or a smaller problem\n";
     return 5;
+  } catch (const PlotError& e) {  // the data are written; the figure is not
+    std::cerr << "stridemap: plotting failed: " << e.what() << "\n";
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "stridemap: internal error: " << e.what() << "\n";
     return 3;
@@ -264,6 +271,62 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 }
 
 namespace {
+json& provenance_of_run() {
+  static json p = nullptr;
+  return p;
+}
+}  // namespace
+
+void record_provenance(const CommonOptions& o) {
+  std::ifstream in(o.config_path, std::ios::binary);
+  std::ostringstream content;
+  content << in.rdbuf();
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  provenance_of_run() = {{"config", o.config_path},
+                         {"config_hash", "fnv1a64:" + fnv1a64_hex(content.str())},
+                         {"overrides", o.sets},
+                         {"stridemap_version", STRIDEMAP_VERSION},
+                         {"date", date}};
+}
+
+json run_provenance() { return provenance_of_run(); }
+
+json stamp_json(json j) {
+  if (j.is_object() && !provenance_of_run().is_null()) j["provenance"] = provenance_of_run();
+  return j;
+}
+
+std::string stamp_csv(const std::string& csv) {
+  const json& p = provenance_of_run();
+  if (p.is_null()) return csv;
+  auto line = [](std::string s) {  // one comment line whatever the path or value holds
+    for (char& c : s)
+      if (c == '\n' || c == '\r') c = ' ';
+    return s;
+  };
+  std::string overrides;
+  for (const auto& s : p["overrides"]) overrides += (overrides.empty() ? "--set " : " --set ") + s.get<std::string>();
+  std::string c;
+  for (const char* k : {"config", "config_hash", "stridemap_version", "date"})
+    c += std::string("# ") + k + ": " + line(p[k].get<std::string>()) + "\n";
+  return c + "# overrides: " + (overrides.empty() ? "none" : line(overrides)) + "\n" + csv;
+}
+
+std::string samples_csv(const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows) {
+  std::ostringstream o;
+  o.precision(12);
+  for (size_t i = 0; i < columns.size(); ++i) o << (i ? "," : "") << columns[i];
+  o << "\n";
+  for (const auto& row : rows) {
+    for (size_t i = 0; i < row.size(); ++i) o << (i ? "," : "") << row[i];
+    o << "\n";
+  }
+  return o.str();
+}
+
+namespace {
 
 // Runs argv (no shell); the child's stdout goes to our stderr when `stdout_to_stderr`. Returns the exit status or -1.
 int spawn_wait(const std::vector<std::string>& args, bool stdout_to_stderr, bool quiet = false) {
@@ -301,19 +364,30 @@ std::string find_python() {
   return {};
 }
 
+// The folder of the plot scripts: DATADIR/stridemap/analysis beside an installed command (found from
+// /proc/self/exe), else the source tree's (a command run from its build folder).
+std::string analysis_dir(const std::string& script) {
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0) {
+    exe[n] = '\0';
+    const std::string installed = parent_of(exe) + "/" + STRIDEMAP_ANALYSIS_FROM_BIN;
+    if (access((installed + "/" + script).c_str(), R_OK) == 0) return installed;
+  }
+  return STRIDEMAP_ANALYSIS_DIR;
+}
+
 }  // namespace
 
 void plot_with_script(const std::string& script, const std::string& dir, bool json_stdout) {
   const std::string python = find_python();
-  const std::string path = std::string(STRIDEMAP_ANALYSIS_DIR) + "/" + script;
-  if (python.empty()) {
-    std::cerr << "stridemap: plotting failed: no python3 with matplotlib (/usr/bin/python3 or on PATH) for " << path
-              << "\n";
-    return;
-  }
+  const std::string path = analysis_dir(script) + "/" + script;
+  if (python.empty()) throw PlotError("no python3 with matplotlib (/usr/bin/python3 or on PATH) for " + path);
   // With --json, stdout is one JSON document: the script's chatter goes to stderr.
-  if (spawn_wait({python, path, dir}, json_stdout) != 0)
-    std::cerr << "stridemap: plotting failed: " << python << " " << path << " " << dir << "\n";
+  const int status = spawn_wait({python, path, dir}, json_stdout);
+  if (status != 0)
+    throw PlotError(python + " " + path + " " + dir + (status < 0 ? ": did not run or was killed" : ": exit status " +
+                    std::to_string(status)) + " (its own message is above)");
 }
 
 }  // namespace stridemap::cli

@@ -93,6 +93,7 @@ struct Analysis {
 AnalyzeOptions analyze_options(const std::optional<std::string>& method, const std::optional<std::string>& segments,
                                const std::optional<int>& slices) {
   AnalyzeOptions opt;
+  opt.accuracy = true;  // as `analyze`: the digits come with their estimated error
   // as `stridemap analyze --method --segments --slices`: segments or slices ask for multiple shooting
   if (method && *method != "single" && *method != "multiple")
     throw ConfigError("method: '" + *method + "' is not single | multiple");

@@ -27,7 +27,7 @@ sm --out "$tmp/s1" >/dev/null
 expect_code 4 "stability-map, budget" sm --out "$tmp/s2" --set budget.map_evaluations=300
 [ -s "$tmp/s2/.journal-stability-map.jsonl" ] && [ ! -e "$tmp/s2/stability_map.csv" ] && ok || bad "budget-stopped map kept no journal"
 expect_code 0 "stability-map resumed" sm --out "$tmp/s2"
-cmp -s "$tmp/s1/stability_map.csv" "$tmp/s2/stability_map.csv" && ok || bad "resumed stability map differs"
+same_results "$tmp/s1/stability_map.csv" "$tmp/s2/stability_map.csv" && ok || bad "resumed stability map differs"
 
 # a write error mid-run (file-size limit): the command says what failed, the journal keeps what was
 # done and a rerun without the limit resumes to the uninterrupted result
@@ -35,7 +35,7 @@ expect_code 5 "stability-map under ulimit -f" bash -c "ulimit -f 2; trap '' XFSZ
 expect_err "resources: cannot write the journal" "write error names the journal"
 expect_err "File too large" "write error gives the system's reason"
 expect_code 0 "stability-map resumed after a write error" sm --out "$tmp/f"
-cmp -s "$tmp/s1/stability_map.csv" "$tmp/f/stability_map.csv" && ok || bad "stability map resumed after a write error differs"
+same_results "$tmp/s1/stability_map.csv" "$tmp/f/stability_map.csv" && ok || bad "stability map resumed after a write error differs"
 
 # a robustness sweep on a disk that fills up (a 12 KiB tmpfs in a private mount namespace): the
 # message names the journal, the reason and what is kept; with the disk enlarged a rerun resumes to
@@ -61,7 +61,7 @@ if unshare -m bash "$tmp/diskfull.sh" "$bin" "$tmp/tfs" "${rs[@]}" 2>/dev/null &
   [ "$(cat "$tmp/tfs.lines")" -gt 10 ] && ok || bad "disk full: the journal kept $(cat "$tmp/tfs.lines") lines"
   [ "$(cat "$tmp/tfs.code2")" = 0 ] && grep -q "resumed from the journal" "$tmp/tfs.err2" && ok \
     || bad "rerun after the disk was enlarged: $(head -c 300 "$tmp/tfs.err2")"
-  cmp -s "$tmp/r1/survival.csv" "$tmp/tfs.csv" && ok || bad "survival resumed after a full disk differs"
+  same_results "$tmp/r1/survival.csv" "$tmp/tfs.csv" && ok || bad "survival resumed after a full disk differs"
 else
   echo "note: no private tmpfs here (unshare -m, mount): the full-disk case ran as a file-size limit only"
 fi
@@ -92,7 +92,7 @@ cat "$tmp/c2"/branch*.json | grep -q '"end":"budget_exhausted"' && ok || bad "sp
 expect_code 0 "continue resumed after the budget" "$bin" "${cg[@]}" --out "$tmp/c2"
 grep -q "(resumed)" "$tmp/out" && ok || bad "continue did not say it resumed"
 for f in branch.csv branch_period2.csv bifurcations.json; do
-  cmp -s "$tmp/c1/$f" "$tmp/c2/$f" && ok || bad "$f after a budget stop and resume differs from the uninterrupted run"
+  same_results "$tmp/c1/$f" "$tmp/c2/$f" && ok || bad "$f after a budget stop and resume differs from the uninterrupted run"
 done
 
 # degenerate models: a nanometre compass-gait leg is out of bounds; a passive walker on level ground

@@ -123,7 +123,9 @@ def test_simulate_equals_the_command(name, tmp_path):
     assert stridemap.simulate(cfg, record=False)["summary"] == cli_json("simulate", path)
     s = stridemap.simulate(cfg, steps=6)
     subprocess.run([CLI, "simulate", path, "--steps", "6", "--out", str(tmp_path)], check=True, capture_output=True)
-    assert s["summary"] == json.loads((tmp_path / "summary.json").read_text())
+    written = json.loads((tmp_path / "summary.json").read_text())
+    written.pop("provenance")  # the output file's record of its run, not a result
+    assert s["summary"] == written
     n = len(s["t"])
     nq = len(s["coordinates"]) // 2
     assert s["q"].shape == (n, nq) and s["qd"].shape == (n, nq) and np.all(np.diff(s["t"]) >= 0)
