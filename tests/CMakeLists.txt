@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 add_executable(stridemap_tests
   test_biped3d.cpp
   test_compass_simplest.cpp
+  test_derived_models.cpp
   test_impact.cpp
   test_simulation.cpp
   test_adams_integrator.cpp

@@ -1,5 +1,6 @@
 // biped3d: Jacobians, CoM velocity, angular momentum and the pitch-plane energy (see the header).
 #include "stridemap/model/biped3d.hpp"
+#include "stridemap/model/biped3d_description.hpp"
 
 #include <ceres/jet.h>
 
@@ -54,6 +55,38 @@ double Biped3d::pitch_energy(const Vec& q, const Vec& qd, int sigma) const {
   const Eigen::Matrix2d Mpp = mass_matrix(q0, sigma).bottomRightCorner<2, 2>();
   const Eigen::Vector2d qdp = qd.tail<2>();
   return 0.5 * qdp.dot(Mpp * qdp) + potential_energy(q0, sigma);
+}
+
+}  // namespace stridemap
+
+// ---- the walker-interface description (model/biped3d_description.hpp): its keys and their reader
+
+namespace stridemap {
+
+KeyGroup Biped3dDescription::parameters() {
+  return {
+      number_key("model.m1", "kg", 5.0, 1e-6, 1e4, "biped3d: stance-leg point mass at the leg midpoint (Table I)"),
+      number_key("model.m2", "kg", 10.0, 1e-6, 1e4, "biped3d: pelvis point mass at the pelvis midpoint (Table I)"),
+      number_key("model.m3", "kg", 5.0, 1e-6, 1e4, "biped3d: swing-leg point mass at the leg midpoint (Table I)"),
+      number_key("model.l1", "m", 1.0, 1e-3, 100, "biped3d: stance-leg length (Table I)"),
+      number_key("model.l2", "m", 0.3, 1e-3, 100, "biped3d: pelvis length (Table I)"),
+      number_key("model.l3", "m", 1.0, 1e-3, 100,
+                 "biped3d: swing-leg length (Table I); heel strike on flat ground needs l3 = l1 for the mirror"),
+      number_key("model.g", "m/s^2", 9.81, 1e-6, 1e3, "gravitational acceleration"),
+  };
+}
+
+Biped3dDescription::Biped3dDescription(const Config& c) {
+  p.m1 = c.number("model.m1");
+  p.m2 = c.number("model.m2");
+  p.m3 = c.number("model.m3");
+  p.l1 = c.number("model.l1");
+  p.l2 = c.number("model.l2");
+  p.l3 = c.number("model.l3");
+  p.g = c.number("model.g");
+  if (std::abs(p.l1 - p.l3) > 1e-12)
+    throw ConfigError("model.l3: must equal model.l1 (" + std::to_string(p.l1) +
+                      "): with unequal legs the relabelled walker does not stand on flat ground after heel strike");
 }
 
 }  // namespace stridemap

@@ -1,5 +1,6 @@
 // compass_gait: CoM, toe, angular momenta and the angular-momentum impact (see the header).
 #include "stridemap/model/compass_gait.hpp"
+#include "stridemap/model/compass_gait_description.hpp"
 
 namespace stridemap {
 
@@ -48,6 +49,32 @@ CompassImpactResult CompassGait::impact(const Eigen::Vector2d& qm, const Eigen::
   // The old stance foot is the new swing toe.
   r.trailing_foot_velocity = kp.Jt * r.qd_plus;
   return r;
+}
+
+}  // namespace stridemap
+
+// ---- the walker-interface description (model/compass_gait_description.hpp): its keys and their reader
+
+namespace stridemap {
+
+KeyGroup CompassGaitDescription::parameters() {
+  return {
+      number_key("model.leg_mass", "kg", 5.0, 1e-6, 1e4, "compass_gait: leg point mass m"),
+      number_key("model.hip_mass", "kg", 10.0, 0.0, 1e4, "compass_gait: hip point mass m_h"),
+      number_key("model.a", "m", 0.5, 0.0, 100, "compass_gait: distance from the foot to the leg mass"),
+      number_key("model.b", "m", 0.5, 1e-3, 100,  // a leg of a nanometre walked at 1e5 rad/s
+                 "compass_gait: distance from the leg mass to the hip"),
+      number_key("model.g", "m/s^2", 9.81, 1e-6, 1e3, "gravitational acceleration"),
+  };
+}
+
+CompassGaitDescription::CompassGaitDescription(const Config& c) {
+  p.m = c.number("model.leg_mass");
+  p.mh = c.number("model.hip_mass");
+  p.a = c.number("model.a");
+  p.b = c.number("model.b");
+  p.g = c.number("model.g");
+  if (p.a + p.b <= 0.0) throw ConfigError("model.a: leg length a + b must be positive");
 }
 
 }  // namespace stridemap

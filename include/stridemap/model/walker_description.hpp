@@ -1,0 +1,125 @@
+// A walker described once: the interface a model implements so that stridemap derives its equations
+// (model/derived_dynamics.hpp) and runs every analysis on it (hybrid/derived_system.hpp). The three
+// shipped walkers are re-expressed this way (model/*_description.hpp) and their hand-written closed
+// forms are tested equal to the derived ones; the rimless wheel exists only as a description.
+//
+// A description D is a class with
+//
+//   static constexpr int nq;    generalised coordinates q (angles, relative to the stance contact)
+//   static constexpr int dim;   2: planar, positions (x, z); 3: spatial, (x, y, z). Ground frame: x
+//                               forward (downhill), y left, z up from the ground; origin at the stance
+//                               contact (the stance foot, the spoke on the ground).
+//   static const char* name();  its model.type
+//   static const char* summary();  one line for the model.type key's documentation
+//   static std::vector<Coordinate> coordinates();  name, unit and rate name of each q
+//   static KeyGroup parameters();  its model.* keys (config/keys.hpp): name, unit, default, bounds, doc.
+//                               They appear in `stridemap keys` and docs/config.md through the model
+//                               registry. A key several models read (model.g) is declared by each alike.
+//   explicit D(const Config&);  reads those keys (ConfigError naming the key for a bad combination)
+//   double gravity() const;     |g| (1 for a dimensionless model)
+//   Eigen::Matrix<double, nq, 1> default_q() const, default_qd() const;  initial post-impact state
+//
+//   template <class T, class B> void bodies(const Eigen::Matrix<T, nq, 1>& q, int side, B& b) const;
+//       calls, for every body,  b.point(mass, position)  or  b.point(mass, position, order)
+//       or (planar)  b.rigid(mass, inertia about the centre of mass, position, angle[, order]);
+//       position: Eigen vector of T (dim entries, relative to the stance contact); angle: the body's
+//       orientation, increasing when it pitches forward (from +z toward +x). `order` k > 0 declares the
+//       mass as of order epsilon^k: the massless limit (the simplest walker's feet). Each row of the
+//       equations is then taken at the lowest order that contributes to it (derived_dynamics.hpp).
+//   template <class T> Eigen::Matrix<T, dim, 1> swing_contact(const Eigen::Matrix<T, nq, 1>& q, int side) const;
+//       the point that touches down next (swing foot, next spoke); its height is the heel-strike guard
+//   template <class T> Eigen::Matrix<T, nq, 1> relabel(const Eigen::Matrix<T, nq, 1>& q) const;
+//       the coordinates of the same configuration described from the new contact (affine in q: leg
+//       swap, spoke advance); the rates map by its Jacobian
+//   template <class T> T hip_height(const Eigen::Matrix<T, nq, 1>& q) const;  for falls.min_hip_height
+//
+// and optionally
+//
+//   static int side_after(int side);   the support side after a heel strike (default: unchanged; a
+//                                      spatial walker with a left and a right leg returns -side)
+//   static Eigen::Matrix<double, nq, 1> mirror_signs();  the left/right mirror on q and qd (default:
+//                                      the identity, no mirror); declared mirrors are tested
+//   template <class T> T arming(q, side) const;  upward zero arms heel strike (default: the swing
+//                                      contact's x, "legs pass")
+//   template <class T> Eigen::Matrix<T, dim, 1> push_point(q, side) const;  where a push acts
+//                                      (default: none, the model has no push model)
+//   static void rotate_frame(Eigen::Matrix<double, nq, 1>& q, double angle);  the same configuration
+//                                      on ground turned by `angle` (slope changes; default: none)
+//
+// The impact at heel strike is rigid and plastic, the new contact sticks and the old one is released
+// (derived_dynamics.hpp: DerivedModel::impact). Mode and guard layout is the shared one of
+// hybrid/events.hpp (legs pass arms heel strike; falls).
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "stridemap/config/keys.hpp"
+
+namespace stridemap {
+
+struct Coordinate {
+  std::string name;       // e.g. "theta"
+  std::string unit;       // e.g. "rad"
+  std::string rate_name;  // e.g. "theta_dot"
+};
+
+namespace description_detail {
+template <class D>
+using QVec = Eigen::Matrix<double, D::nq, 1>;
+
+template <class D, class = void>
+struct has_side_after : std::false_type {};
+template <class D>
+struct has_side_after<D, std::void_t<decltype(D::side_after(1))>> : std::true_type {};
+
+template <class D, class = void>
+struct has_mirror_signs : std::false_type {};
+template <class D>
+struct has_mirror_signs<D, std::void_t<decltype(D::mirror_signs())>> : std::true_type {};
+
+template <class D, class = void>
+struct has_arming : std::false_type {};
+template <class D>
+struct has_arming<D, std::void_t<decltype(std::declval<const D&>().template arming<double>(std::declval<const QVec<D>&>(), 1))>>
+    : std::true_type {};
+
+template <class D, class = void>
+struct has_push_point : std::false_type {};
+template <class D>
+struct has_push_point<
+    D, std::void_t<decltype(std::declval<const D&>().template push_point<double>(std::declval<const QVec<D>&>(), 1))>>
+    : std::true_type {};
+
+template <class D, class = void>
+struct has_rotate_frame : std::false_type {};
+template <class D>
+struct has_rotate_frame<D, std::void_t<decltype(D::rotate_frame(std::declval<QVec<D>&>(), 0.0))>> : std::true_type {};
+}  // namespace description_detail
+
+// The optional parts of a description, with their defaults.
+template <class D>
+struct DescriptionTraits {
+  static constexpr bool has_push_model = description_detail::has_push_point<D>::value;
+  static constexpr bool can_rotate_frame = description_detail::has_rotate_frame<D>::value;
+  static constexpr bool declares_mirror = description_detail::has_mirror_signs<D>::value;
+  static int side_after(int side) {
+    if constexpr (description_detail::has_side_after<D>::value) {
+      return D::side_after(side);
+    } else {
+      return side;
+    }
+  }
+  static Eigen::Matrix<double, D::nq, 1> mirror_signs() {
+    if constexpr (declares_mirror) {
+      return D::mirror_signs();
+    } else {
+      return Eigen::Matrix<double, D::nq, 1>::Ones();
+    }
+  }
+};
+
+}  // namespace stridemap
