@@ -53,6 +53,8 @@ add_library(stridemap
   src/registered_keys.cpp
   src/scenario/scenario.cpp
   src/scenario/model_options.cpp
+  src/scenario/models.cpp
+  src/scenario/model_setup.cpp
   src/scenario/control_options.cpp
   src/scenario/integrator_options.cpp
   src/returnmap/return_map.cpp

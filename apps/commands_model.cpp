@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "stridemap/model/biped3d_impact.hpp"
 
 namespace stridemap::cli {
 
@@ -89,57 +88,19 @@ void print(const json& j, bool as_json) {
 
 }  // namespace
 
+// The registered system evaluates itself (hybrid/walker_traits.hpp: describe, impact_report).
 int run_model(const CommonOptions& o, const std::string& qs, const std::string& qds, const std::string& side_s) {
   const Scenario sc = build_scenario(load_config(o));
   json j;
   j["model"] = sc.model_type;
-  if (const auto* b = std::get_if<Biped3dSystem>(&sc.system)) {
-    const auto qv = state_values("--q", "initial.q", qs, 3), qdv = state_values("--qd", "initial.qd", qds, 3);
-    const Eigen::Vector3d q(qv[0], qv[1], qv[2]), qd(qdv[0], qdv[1], qdv[2]);
-    const int s = side_of(side_s);
-    const Biped3d& m = b->model();
-    j["side"] = side_name(s);
-    j["M"] = to_json(m.mass_matrix(q, s));
-    j["C"] = to_json(m.coriolis(q, qd, s));
-    j["g"] = vec_json(m.gravity(q, s));
-    j["kinetic_energy"] = m.kinetic_energy(q, qd, s);
-    j["potential_energy"] = m.potential_energy(q, s);
-    j["pitch_energy"] = m.pitch_energy(q, qd, s);
-    j["toe_height"] = m.toe_height(q, s);
-    j["toe_forward"] = m.toe_forward(q, s);
-    j["com"] = vec_json(m.com(q, s));
-    j["com_velocity"] = vec_json(m.com_velocity(q, qd, s));
-    j["angular_momentum_about_stance_foot"] = vec_json(m.angular_momentum(q, qd, s, Eigen::Vector3d::Zero()));
-    j["eq8_constants"] = {{"alpha", m.alpha()}, {"beta", m.beta()}, {"gamma", m.gamma()}};
-  } else if (const auto* c = std::get_if<CompassGaitSystem>(&sc.system)) {
-    const auto qv = state_values("--q", "initial.q", qs, 2), qdv = state_values("--qd", "initial.qd", qds, 2);
-    const Eigen::Vector2d q(qv[0], qv[1]), qd(qdv[0], qdv[1]);
-    const CompassGait& m = c->model();
-    j["M"] = to_json(m.mass_matrix(q));
-    j["C"] = to_json(m.coriolis(q, qd));
-    j["g"] = vec_json(m.gravity(q));
-    j["kinetic_energy"] = m.kinetic_energy(q, qd);
-    j["potential_energy"] = m.potential_energy(q);
-    j["toe_height"] = m.toe_height(q);
-    j["toe_forward"] = m.toe_forward(q);
-    j["com"] = vec_json(m.com(q));
-    j["angular_momentum_about_stance_foot"] = m.angular_momentum(q, qd, Eigen::Vector2d::Zero());
-  } else {
-    const auto& w = std::get<SimplestWalkerSystem>(sc.system).model();
-    const auto qv = state_values("--q", "initial.q", qs, 2), qdv = state_values("--qd", "initial.qd", qds, 2);
-    const Eigen::Vector2d q(qv[0], qv[1]), qd(qdv[0], qdv[1]);
-    // The m/M -> 0 limit has no mass matrix: the equations are given directly as accelerations.
-    j["M"] = nullptr;
-    j["C"] = nullptr;
-    j["g"] = nullptr;
-    j["note"] = "simplest_walker is the massless-leg limit: no M, C, g; see qdd and energy";
-    j["qdd"] = vec_json(w.acceleration<double>(q, qd));
-    j["kinetic_energy"] = 0.5 * qd[0] * qd[0];
-    j["potential_energy"] = std::cos(q[0] - w.slope());
-    j["toe_height"] = w.toe_height(q);
-    j["toe_forward"] = w.toe_forward(q);
-    j["com"] = {-std::sin(q[0]), std::cos(q[0])};
-  }
+  std::visit(
+      [&](const auto& system) {
+        using System = std::decay_t<decltype(system)>;
+        const auto q = state_values("--q", "initial.q", qs, System::nq), qd = state_values("--qd", "initial.qd", qds, System::nq);
+        system.describe(Eigen::Map<const Eigen::VectorXd>(q.data(), System::nq),
+                        Eigen::Map<const Eigen::VectorXd>(qd.data(), System::nq), side_of(side_s), j);
+      },
+      sc.system);
   print(j, o.json);
   return 0;
 }
@@ -150,100 +111,14 @@ int run_impact(const CommonOptions& o, const std::string& qs, const std::string&
   json j;
   j["model"] = sc.model_type;
   j["direction"] = inverse ? "inverse (post-impact -> pre-impact)" : "forward (pre-impact -> post-impact)";
-  if (const auto* b = std::get_if<Biped3dSystem>(&sc.system)) {
-    const auto qv = state_values("--q", "initial.q", qs, 3), qdv = state_values("--qd", "initial.qd", qds, 3);
-    Eigen::Vector3d q(qv[0], qv[1], qv[2]), qd(qdv[0], qdv[1], qdv[2]);
-    int s = side_of(side_s);
-    const Biped3d& m = b->model();
-    if (inverse) {  // input is post-impact on side s; find the pre-impact state on side -s
-      Eigen::Vector3d qm;
-      const Eigen::Vector3d qdm = biped3d_inverse_impact(m, q, qd, s, &qm);
-      j["q_plus"] = vec_json(q);
-      j["qd_plus"] = vec_json(qd);
-      q = qm;
-      qd = qdm;
-      s = -s;
-    }
-    const auto r = biped3d_impact<double>(m, q, qd, s);
-    j["q_minus"] = vec_json(q);
-    j["qd_minus"] = vec_json(qd);
-    j["side_minus"] = side_name(s);
-    j["side_plus"] = side_name(r.side_plus);
-    if (!inverse) {
-      j["q_plus"] = vec_json(r.q_plus);
-      j["qd_plus"] = vec_json(r.qd_plus);
-    }
-    j["q"] = inverse ? j["q_minus"] : j["q_plus"];
-    j["qd"] = inverse ? j["qd_minus"] : j["qd_plus"];
-    j["impulse"] = vec_json(r.impulse);
-    j["trailing_foot_velocity"] = vec_json(r.trailing_foot_velocity);
-    j["toe_height_before"] = m.toe_height(q, s);
-    const double ke_m = m.kinetic_energy(q, qd, s);
-    const double ke_p = m.kinetic_energy(Eigen::Vector3d(r.q_plus), Eigen::Vector3d(r.qd_plus), r.side_plus);
-    j["kinetic_energy_before"] = ke_m;
-    j["kinetic_energy_after"] = ke_p;
-    const Biped3dSystem::State x = (Biped3dSystem::State() << q, qd).finished();
-    const auto out = b->impact(x, Mode{s, true, false});
-    j["valid"] = out.valid;
-    if (!out.valid) j["invalid_reason"] = out.invalid_reason;
-  } else if (const auto* c = std::get_if<CompassGaitSystem>(&sc.system)) {
-    const auto qv = state_values("--q", "initial.q", qs, 2), qdv = state_values("--qd", "initial.qd", qds, 2);
-    Eigen::Vector2d q(qv[0], qv[1]), qd(qdv[0], qdv[1]);
-    const CompassGait& m = c->model();
-    if (inverse) {
-      const Eigen::Vector2d qm(q[0] + q[1], -q[1]);
-      Eigen::Matrix2d A;
-      for (int k = 0; k < 2; ++k) A.col(k) = m.impact(qm, Eigen::Vector2d::Unit(k)).qd_plus;
-      j["q_plus"] = vec_json(q);
-      j["qd_plus"] = vec_json(qd);
-      qd = A.partialPivLu().solve(qd);
-      q = qm;
-    }
-    const CompassImpactResult r = m.impact(q, qd);
-    j["q_minus"] = vec_json(q);
-    j["qd_minus"] = vec_json(qd);
-    if (!inverse) {
-      j["q_plus"] = vec_json(r.q_plus);
-      j["qd_plus"] = vec_json(r.qd_plus);
-    }
-    j["q"] = inverse ? j["q_minus"] : j["q_plus"];
-    j["qd"] = inverse ? j["qd_minus"] : j["qd_plus"];
-    j["impulse"] = vec_json(r.impulse);
-    j["trailing_foot_velocity"] = vec_json(r.trailing_foot_velocity);
-    j["kinetic_energy_before"] = m.kinetic_energy<double>(q, qd);
-    j["kinetic_energy_after"] = m.kinetic_energy<double>(r.q_plus, r.qd_plus);
-    const auto out = c->impact((CompassGaitSystem::State() << q, qd).finished(), Mode{});
-    j["valid"] = out.valid;
-    if (!out.valid) j["invalid_reason"] = out.invalid_reason;
-  } else {
-    const auto& w = std::get<SimplestWalkerSystem>(sc.system);
-    const auto qv = state_values("--q", "initial.q", qs, 2), qdv = state_values("--qd", "initial.qd", qds, 2);
-    SimplestWalkerSystem::State x;
-    x << qv[0], qv[1], qdv[0], qdv[1];
-    if (inverse) {
-      // theta+ = -theta-, theta'+ = cos(2 theta-) theta'-
-      const double th = -x[0];
-      const double c2 = std::cos(2.0 * th);
-      j["q_plus"] = {x[0], x[1]};
-      j["qd_plus"] = {x[2], x[3]};
-      x << th, 2.0 * th, x[2] / c2, 0.0;
-      x[3] = std::numeric_limits<double>::quiet_NaN();  // phi' before impact does not enter the map
-    }
-    SimplestWalkerSystem::State xp;
-    w.model().impact<double>(x, xp);
-    j["q_minus"] = {x[0], x[1]};
-    j["qd_minus"] = {x[2], std::isfinite(x[3]) ? json(x[3]) : json(nullptr)};
-    if (!inverse) {
-      j["q_plus"] = {xp[0], xp[1]};
-      j["qd_plus"] = {xp[2], xp[3]};
-    }
-    j["q"] = inverse ? j["q_minus"] : j["q_plus"];
-    j["qd"] = inverse ? j["qd_minus"] : j["qd_plus"];
-    const auto out = w.impact(x, Mode{});
-    j["impulse"] = vec_json(out.impulse);
-    j["valid"] = out.valid;
-    if (!out.valid) j["invalid_reason"] = out.invalid_reason;
-  }
+  std::visit(
+      [&](const auto& system) {
+        using System = std::decay_t<decltype(system)>;
+        const auto q = state_values("--q", "initial.q", qs, System::nq), qd = state_values("--qd", "initial.qd", qds, System::nq);
+        system.impact_report(Eigen::Map<const Eigen::VectorXd>(q.data(), System::nq),
+                             Eigen::Map<const Eigen::VectorXd>(qd.data(), System::nq), side_of(side_s), inverse, j);
+      },
+      sc.system);
   print(j, o.json);
   return 0;
 }

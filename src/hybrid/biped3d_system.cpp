@@ -2,6 +2,7 @@
 #include "stridemap/hybrid/biped3d_system.hpp"
 
 #include <ceres/jet.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 
@@ -171,6 +172,80 @@ void Biped3dSystem::channels(double t, const State& x, const Mode& mode, double*
   for (int i = 0; i < 3; ++i) out[k++] = c[i];
   out[k++] = model_.toe_height(q, mode.side);
   out[k++] = tq.ef_denominator;
+}
+
+namespace {
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    nlohmann::json r = nlohmann::json::array();
+    for (int j = 0; j < m.cols(); ++j) r.push_back(m(i, j));
+    rows.push_back(r);
+  }
+  return rows;
+}
+nlohmann::json vector_json(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+}  // namespace
+
+// `stridemap model`
+void Biped3dSystem::describe(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int s, nlohmann::json& j) const {
+  const Eigen::Vector3d q = qv, qd = qdv;
+  const Biped3d& m = model_;
+  j["side"] = side_name(s);
+  j["M"] = matrix_json(m.mass_matrix(q, s));
+  j["C"] = matrix_json(m.coriolis(q, qd, s));
+  j["g"] = vector_json(m.gravity(q, s));
+  j["kinetic_energy"] = m.kinetic_energy(q, qd, s);
+  j["potential_energy"] = m.potential_energy(q, s);
+  j["pitch_energy"] = m.pitch_energy(q, qd, s);
+  j["toe_height"] = m.toe_height(q, s);
+  j["toe_forward"] = m.toe_forward(q, s);
+  j["com"] = vector_json(m.com(q, s));
+  j["com_velocity"] = vector_json(m.com_velocity(q, qd, s));
+  j["angular_momentum_about_stance_foot"] = vector_json(m.angular_momentum(q, qd, s, Eigen::Vector3d::Zero()));
+  j["eq8_constants"] = {{"alpha", m.alpha()}, {"beta", m.beta()}, {"gamma", m.gamma()}};
+}
+
+// `stridemap impact` (with --inverse: the paper's Eq. 25)
+void Biped3dSystem::impact_report(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int s, bool inverse,
+                                  nlohmann::json& j) const {
+  Eigen::Vector3d q = qv, qd = qdv;
+  const Biped3d& m = model_;
+  if (inverse) {  // input is post-impact on side s; find the pre-impact state on side -s
+    Eigen::Vector3d qm;
+    const Eigen::Vector3d qdm = biped3d_inverse_impact(m, q, qd, s, &qm);
+    j["q_plus"] = vector_json(q);
+    j["qd_plus"] = vector_json(qd);
+    q = qm;
+    qd = qdm;
+    s = -s;
+  }
+  const auto r = biped3d_impact<double>(m, q, qd, s);
+  j["q_minus"] = vector_json(q);
+  j["qd_minus"] = vector_json(qd);
+  j["side_minus"] = side_name(s);
+  j["side_plus"] = side_name(r.side_plus);
+  if (!inverse) {
+    j["q_plus"] = vector_json(r.q_plus);
+    j["qd_plus"] = vector_json(r.qd_plus);
+  }
+  j["q"] = inverse ? j["q_minus"] : j["q_plus"];
+  j["qd"] = inverse ? j["qd_minus"] : j["qd_plus"];
+  j["impulse"] = vector_json(r.impulse);
+  j["trailing_foot_velocity"] = vector_json(r.trailing_foot_velocity);
+  j["toe_height_before"] = m.toe_height(q, s);
+  const double ke_m = m.kinetic_energy(q, qd, s);
+  const double ke_p = m.kinetic_energy(Eigen::Vector3d(r.q_plus), Eigen::Vector3d(r.qd_plus), r.side_plus);
+  j["kinetic_energy_before"] = ke_m;
+  j["kinetic_energy_after"] = ke_p;
+  const State x = (State() << q, qd).finished();
+  const auto out = impact(x, Mode{s, true, false});
+  j["valid"] = out.valid;
+  if (!out.valid) j["invalid_reason"] = out.invalid_reason;
 }
 
 }  // namespace stridemap

@@ -1,6 +1,11 @@
 // Planar walkers: heel-strike outcomes with validity checks, and trajectory channels.
 #include "stridemap/hybrid/planar_systems.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <limits>
+
 namespace stridemap {
 
 ImpactOutcome<4> CompassGaitSystem::impact(const State& xm, const Mode& mode) const {
@@ -56,6 +61,115 @@ ImpactOutcome<4> SimplestWalkerSystem::impact(const State& xm, const Mode& mode)
 void SimplestWalkerSystem::channels(double, const State& x, const Mode&, double* out) const {
   out[0] = model_.energy(x.head<2>(), x.tail<2>());
   out[1] = model_.toe_height(x.head<2>());
+}
+
+namespace {
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    nlohmann::json r = nlohmann::json::array();
+    for (int j = 0; j < m.cols(); ++j) r.push_back(m(i, j));
+    rows.push_back(r);
+  }
+  return rows;
+}
+nlohmann::json vector_json(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+}  // namespace
+
+// `stridemap model` and `stridemap impact` for the compass gait (no support side)
+void CompassGaitSystem::describe(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int, nlohmann::json& j) const {
+  const Eigen::Vector2d q = qv, qd = qdv;
+  const CompassGait& m = model_;
+  j["M"] = matrix_json(m.mass_matrix(q));
+  j["C"] = matrix_json(m.coriolis(q, qd));
+  j["g"] = vector_json(m.gravity(q));
+  j["kinetic_energy"] = m.kinetic_energy(q, qd);
+  j["potential_energy"] = m.potential_energy(q);
+  j["toe_height"] = m.toe_height(q);
+  j["toe_forward"] = m.toe_forward(q);
+  j["com"] = vector_json(m.com(q));
+  j["angular_momentum_about_stance_foot"] = m.angular_momentum(q, qd, Eigen::Vector2d::Zero());
+}
+
+void CompassGaitSystem::impact_report(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int, bool inverse,
+                                      nlohmann::json& j) const {
+  Eigen::Vector2d q = qv, qd = qdv;
+  const CompassGait& m = model_;
+  if (inverse) {
+    const Eigen::Vector2d qm(q[0] + q[1], -q[1]);
+    Eigen::Matrix2d A;
+    for (int k = 0; k < 2; ++k) A.col(k) = m.impact(qm, Eigen::Vector2d::Unit(k)).qd_plus;
+    j["q_plus"] = vector_json(q);
+    j["qd_plus"] = vector_json(qd);
+    qd = A.partialPivLu().solve(qd);
+    q = qm;
+  }
+  const CompassImpactResult r = m.impact(q, qd);
+  j["q_minus"] = vector_json(q);
+  j["qd_minus"] = vector_json(qd);
+  if (!inverse) {
+    j["q_plus"] = vector_json(r.q_plus);
+    j["qd_plus"] = vector_json(r.qd_plus);
+  }
+  j["q"] = inverse ? j["q_minus"] : j["q_plus"];
+  j["qd"] = inverse ? j["qd_minus"] : j["qd_plus"];
+  j["impulse"] = vector_json(r.impulse);
+  j["trailing_foot_velocity"] = vector_json(r.trailing_foot_velocity);
+  j["kinetic_energy_before"] = m.kinetic_energy<double>(q, qd);
+  j["kinetic_energy_after"] = m.kinetic_energy<double>(r.q_plus, r.qd_plus);
+  const auto out = impact((State() << q, qd).finished(), Mode{});
+  j["valid"] = out.valid;
+  if (!out.valid) j["invalid_reason"] = out.invalid_reason;
+}
+
+// The m/M -> 0 limit has no mass matrix: the equations are given directly as accelerations.
+void SimplestWalkerSystem::describe(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int,
+                                    nlohmann::json& j) const {
+  const Eigen::Vector2d q = qv, qd = qdv;
+  const SimplestWalker& w = model_;
+  j["M"] = nullptr;
+  j["C"] = nullptr;
+  j["g"] = nullptr;
+  j["note"] = "simplest_walker is the massless-leg limit: no M, C, g; see qdd and energy";
+  j["qdd"] = vector_json(w.acceleration<double>(q, qd));
+  j["kinetic_energy"] = 0.5 * qd[0] * qd[0];
+  j["potential_energy"] = std::cos(q[0] - w.slope());
+  j["toe_height"] = w.toe_height(q);
+  j["toe_forward"] = w.toe_forward(q);
+  j["com"] = {-std::sin(q[0]), std::cos(q[0])};
+}
+
+void SimplestWalkerSystem::impact_report(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int, bool inverse,
+                                         nlohmann::json& j) const {
+  State x;
+  x << qv[0], qv[1], qdv[0], qdv[1];
+  if (inverse) {
+    // theta+ = -theta-, theta'+ = cos(2 theta-) theta'-
+    const double th = -x[0];
+    const double c2 = std::cos(2.0 * th);
+    j["q_plus"] = {x[0], x[1]};
+    j["qd_plus"] = {x[2], x[3]};
+    x << th, 2.0 * th, x[2] / c2, 0.0;
+    x[3] = std::numeric_limits<double>::quiet_NaN();  // phi' before impact does not enter the map
+  }
+  State xp;
+  model_.impact<double>(x, xp);
+  j["q_minus"] = {x[0], x[1]};
+  j["qd_minus"] = {x[2], std::isfinite(x[3]) ? nlohmann::json(x[3]) : nlohmann::json(nullptr)};
+  if (!inverse) {
+    j["q_plus"] = {xp[0], xp[1]};
+    j["qd_plus"] = {xp[2], xp[3]};
+  }
+  j["q"] = inverse ? j["q_minus"] : j["q_plus"];
+  j["qd"] = inverse ? j["qd_minus"] : j["qd_plus"];
+  const auto out = impact(x, Mode{});
+  j["impulse"] = vector_json(out.impulse);
+  j["valid"] = out.valid;
+  if (!out.valid) j["invalid_reason"] = out.invalid_reason;
 }
 
 }  // namespace stridemap

@@ -2,6 +2,7 @@
 #include "stridemap/report/stability_report.hpp"
 
 #include "stridemap/fixedpoint/limit_cycle.hpp"
+#include "stridemap/scenario/models.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,10 +21,8 @@ namespace {
 // stable. Empty when the cycle is a gait.
 std::string degenerate_cycle_warning(const ReturnMap& map, const MapEvaluation& at) {
   const Config& c = map.config();
-  const std::string type = map.model_type();
-  const double leg = type == "biped3d" ? c.number("model.l1")
-                     : type == "compass_gait" ? c.number("model.a") + c.number("model.b")
-                                              : 1.0;  // the simplest walker is scaled by its leg
+  const ModelInfo& model = model_info(map.model_type());
+  const double leg = model.leg_length(c);
   const double step = at.steps.empty() ? 0.0 : at.length / double(at.steps.size());
   if (!(std::abs(step) < 0.01 * leg)) return "";
   char buf[320];
@@ -31,7 +30,7 @@ std::string degenerate_cycle_warning(const ReturnMap& map, const MapEvaluation& 
                 std::abs(step), leg);
   std::string w = buf;
   const double slope = c.number("ground.slope");
-  if (type != "biped3d" && slope <= 0.0) {
+  if (!model.has_controller && slope <= 0.0) {
     std::snprintf(buf, sizeof buf, "; a passive walker with ground.slope = %g has no energy input, so this is "
                   "standing still, not a gait (set ground.slope > 0)", slope);
     w += buf;

@@ -28,6 +28,7 @@ class ConcreteMap final : public ReturnMap {
   }
   int dim() const override { return N; }
   std::string model_type() const override { return sc_.model_type; }
+  bool has_support_side() const override { return System::has_support_side; }
   std::string kind() const override { return sc_.map; }
   int period() const override { return sc_.period; }
   int steps_per_evaluation() const override { return (sc_.map == "stride" ? 2 : 1) * sc_.period; }
@@ -227,17 +228,15 @@ class ConcreteMap final : public ReturnMap {
   }
 
   int structural_zero_count(const MapEvaluation& at) const override {
-    int z = std::is_same_v<System, SimplestWalkerSystem> ? 2 : 1;
+    int z = System::impact_structural_zeros();
     bool locked = !at.steps.empty();
     for (const StepSummary& s : at.steps) locked = locked && s.lock_time >= 0.0;
     if (locked) ++z;
     return z;
   }
   std::string structural_zero_explanation(const MapEvaluation& at) const override {
-    std::string s = std::is_same_v<System, SimplestWalkerSystem>
-                        ? "2 from the impact map (theta+, phi+ depend on theta- alone: the image is 2-dimensional)"
-                        : "1 from the section (the post-impact state lies on the heel-strike guard)";
-    if (structural_zero_count(at) > (std::is_same_v<System, SimplestWalkerSystem> ? 2 : 1))
+    std::string s = System::impact_structural_zero_explanation();
+    if (structural_zero_count(at) > System::impact_structural_zeros())
       s += "; 1 from the hip lock (qd3 = 0 is imposed, its pre-lock value is forgotten)";
     return s;
   }
@@ -283,10 +282,9 @@ class ConcreteMap final : public ReturnMap {
 
 std::unique_ptr<ReturnMap> make_return_map(const Config& config) {
   set_compute_budget(budget_from_config(config));
-  const std::string type = config.string("model.type");
-  if (type == "biped3d") return std::make_unique<ConcreteMap<Biped3dSystem>>(config);
-  if (type == "compass_gait") return std::make_unique<ConcreteMap<CompassGaitSystem>>(config);
-  return std::make_unique<ConcreteMap<SimplestWalkerSystem>>(config);
+  return with_model(config.string("model.type"), [&](auto tag) -> std::unique_ptr<ReturnMap> {
+    return std::make_unique<ConcreteMap<typename decltype(tag)::type>>(config);
+  });
 }
 
 }  // namespace stridemap

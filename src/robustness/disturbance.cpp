@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "stridemap/scenario/models.hpp"
+
 namespace stridemap {
 
 KeyGroup disturbance_keys() {
@@ -53,7 +55,8 @@ Eigen::Vector3d vector3(const Config& c, const std::string& key, const Eigen::Ve
 DisturbanceSpec disturbance_spec(const Config& c) {
   DisturbanceSpec d;
   d.model_type = c.string("model.type");
-  const bool biped = d.model_type == "biped3d";
+  const ModelInfo& model = model_info(d.model_type);
+  const bool spatial = model.has_support_side;  // lateral (y) pushes
   d.push.magnitude = c.number("disturbance.push.magnitude");
   const Eigen::Vector3d dir = vector3(c, "disturbance.push.direction", Eigen::Vector3d::UnitX());
   if (dir.norm() < 1e-12) throw ConfigError("disturbance.push.direction: must not be zero");
@@ -61,10 +64,10 @@ DisturbanceSpec disturbance_spec(const Config& c) {
   d.push.step = c.integer("disturbance.push.step");
   d.push.phase = c.number("disturbance.push.phase");
   d.push.nominal_step_time = c.number("disturbance.push.nominal_step_time");
-  if (d.push.active() && d.model_type == "simplest_walker")
-    throw ConfigError("disturbance.push.magnitude: the simplest walker has no push model (massless legs); "
-                      "use biped3d or compass_gait");
-  if (!biped && std::abs(d.push.direction[1]) > 1e-12)
+  if (d.push.active() && !model.has_push_model)
+    throw ConfigError("disturbance.push.magnitude: " + d.model_type + " has no push model; use " +
+                      model_names_where(&ModelInfo::has_push_model));
+  if (!spatial && std::abs(d.push.direction[1]) > 1e-12)
     throw ConfigError("disturbance.push.direction: a planar model has no lateral (y) freedom");
   d.height_change = c.number("disturbance.height.change");
   d.height_step = c.integer("disturbance.height.step");
@@ -78,9 +81,9 @@ DisturbanceSpec disturbance_spec(const Config& c) {
   d.torque_noise_sd = vector3(c, "disturbance.torque.noise_sd", Eigen::Vector3d::Zero());
   d.q_noise_sd = vector3(c, "disturbance.sensor.q_sd", Eigen::Vector3d::Zero());
   d.qd_noise_sd = vector3(c, "disturbance.sensor.qd_sd", Eigen::Vector3d::Zero());
-  if (!biped && d.controller_noise())
-    throw ConfigError("disturbance.torque.noise_sd: controller noise needs biped3d's controller (model.type is " +
-                      d.model_type + ")");
+  if (!model.has_controller && d.controller_noise())
+    throw ConfigError("disturbance.torque.noise_sd: controller noise needs the controller of " +
+                      model_names_where(&ModelInfo::has_controller) + " (model.type is " + d.model_type + ")");
   return d;
 }
 

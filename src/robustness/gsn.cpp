@@ -11,6 +11,7 @@
 
 #include "measure_common.hpp"
 #include "stridemap/returnmap/return_map.hpp"
+#include "stridemap/scenario/models.hpp"
 
 namespace stridemap::robustness_detail {
 
@@ -20,8 +21,8 @@ MeasureResult run_gsn(const Config& config, const SweepOptions&, const GaitRefer
   const GsnOptions o = GsnOptions::from_config(config);
   const std::string& kind = o.disturbance;
   const bool push = kind == "push";
-  if (push && c.spec.model_type == "simplest_walker")
-    throw ConfigError("robustness.gsn.disturbance: the simplest walker has no push model; use height");
+  if (push && !model_info(c.spec.model_type).has_push_model)
+    throw ConfigError("robustness.gsn.disturbance: " + c.spec.model_type + " has no push model; use height");
   const long K = o.steps;
   const double eps = o.epsilon, h = o.fd_step;
   const long k0 = push ? c.spec.push.step : c.spec.height_step;
@@ -29,7 +30,7 @@ MeasureResult run_gsn(const Config& config, const SweepOptions&, const GaitRefer
   auto map = make_return_map(config);
   auto walker = make_walker(config);
   const int S = map->steps_per_evaluation(), N = map->dim();
-  const bool mirrored_segments = map->kind() == "step" && map->model_type() == "biped3d";
+  const bool mirrored_segments = map->kind() == "step" && map->has_support_side();
   std::vector<Eigen::VectorXd> xs(S + 1);
   std::vector<Eigen::MatrixXd> A(S), G(S);
   xs[0] = c.ref.x;
@@ -118,7 +119,7 @@ MeasureResult run_gsn(const Config& config, const SweepOptions&, const GaitRefer
   r.summary["reference"] = reference_json(c);
   r.summary["disturbance"] = kind;
   r.summary["units"] = push ? "s and m per N s of push"
-                             : (c.spec.model_type == "simplest_walker" ? "sqrt(l/g) and l per l of landing height"
+                             : (model_info(c.spec.model_type).dimensionless ? "sqrt(l/g) and l per l of landing height"
                                                                        : "s and m per m of landing height");
   if (push) {
     r.summary["push_time"] = c.spec.push.time();

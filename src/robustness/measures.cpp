@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "measure_common.hpp"
+#include "stridemap/scenario/models.hpp"
 
 namespace stridemap {
 
@@ -201,8 +202,8 @@ MeasureResult run_push_map(const Config& config, const SweepOptions& base, const
   const std::vector<double>& phases = c.shared.phases;
   if (mags.empty()) throw ConfigError("robustness.push_map.magnitudes: needs at least one magnitude");
   if (phases.empty()) throw ConfigError("robustness.phases: needs at least one phase");
-  if (c.spec.model_type == "simplest_walker")
-    throw ConfigError("model.type: push_map needs a push model (biped3d or compass_gait)");
+  if (!model_info(c.spec.model_type).has_push_model)
+    throw ConfigError("model.type: push_map needs a push model (" + model_names_where(&ModelInfo::has_push_model) + ")");
   const long n = static_cast<long>(mags.size() * phases.size());
   const SweepResult s = run_sweep(
       n,
@@ -259,14 +260,15 @@ MeasureResult run_push_limit(const Config& config, const SweepOptions& base, con
   const Context c = make_context(config, true, given);
   std::vector<std::string> dirs = c.shared.directions;
   if (!c.shared.directions_given) dirs = {"forward", "backward", "left", "right"};
-  if (c.spec.model_type != "biped3d") {
+  if (!model_info(c.spec.model_type).has_support_side) {
     if (!c.shared.directions_given) dirs = {"forward", "backward"};
     for (const std::string& d : dirs)
       if (d == "left" || d == "right")
         throw ConfigError("robustness.directions: '" + d + "' is lateral; a planar model has no lateral freedom");
   }
-  if (c.spec.model_type == "simplest_walker")
-    throw ConfigError("model.type: push_limit needs a push model (biped3d or compass_gait)");
+  if (!model_info(c.spec.model_type).has_push_model)
+    throw ConfigError("model.type: push_limit needs a push model (" + model_names_where(&ModelInfo::has_push_model) +
+                      ")");
   if (dirs.empty()) throw ConfigError("robustness.directions: needs at least one direction");
   const std::vector<double>& phases = c.shared.phases;
   if (phases.empty()) throw ConfigError("robustness.phases: needs at least one phase");

@@ -24,6 +24,7 @@ class ConcreteWalker final : public DisturbedWalker {
 
   int dim() const override { return N; }
   std::string model_type() const override { return sc_.model_type; }
+  bool has_support_side() const override { return System::has_support_side; }
   std::vector<std::string> coordinate_names() const override { return System::coordinate_names(); }
   int initial_side() const override { return sc_.mode0.side; }
   Eigen::VectorXd initial_state() const override { return sc_.x0; }
@@ -51,7 +52,7 @@ WalkOutcome DisturbedWalker::walk(const Eigen::VectorXd& x0, int side0, long n, 
   WalkOutcome w;
   Eigen::VectorXd x = x0;
   int side = side0;
-  const bool biped = model_type() == "biped3d";
+  const bool alternate = has_support_side();
   for (long k = 0; k < n; ++k) {
     const StepDisturbance* d = disturbance ? disturbance(k) : nullptr;
     const StepSummary s = step(x, side, d);
@@ -63,7 +64,7 @@ WalkOutcome DisturbedWalker::walk(const Eigen::VectorXd& x0, int side0, long n, 
     }
     ++w.steps_completed;
     x = s.x_plus;
-    if (biped) side = -side;  // heel strike switches the support leg
+    if (alternate) side = -side;  // heel strike switches the support leg
     if (!go_on) break;
   }
   w.x_last = x;
@@ -73,9 +74,9 @@ WalkOutcome DisturbedWalker::walk(const Eigen::VectorXd& x0, int side0, long n, 
 
 std::unique_ptr<DisturbedWalker> make_walker(const Config& config) {
   const Scenario sc = build_scenario(config);
-  if (sc.model_type == "biped3d") return std::make_unique<ConcreteWalker<Biped3dSystem>>(sc);
-  if (sc.model_type == "compass_gait") return std::make_unique<ConcreteWalker<CompassGaitSystem>>(sc);
-  return std::make_unique<ConcreteWalker<SimplestWalkerSystem>>(sc);
+  return with_model(sc.model_type, [&](auto tag) -> std::unique_ptr<DisturbedWalker> {
+    return std::make_unique<ConcreteWalker<typename decltype(tag)::type>>(sc);
+  });
 }
 
 double GaitReference::distance(long k, const Eigen::VectorXd& x) const {
@@ -99,10 +100,10 @@ GaitReference reference_from(const Config& config, ReturnMap& map, const Eigen::
     for (const Multiplier& m : fl.multipliers) g.multipliers.push_back(m.value);
     g.spectral_radius = fl.spectral_radius;
   }
-  // One period of walking (unmirrored): the map's steps, twice for biped3d's step map (its mirror
-  // hides the alternation of the support side).
+  // One period of walking (unmirrored): the map's steps, twice for the step map of a walker with a
+  // support side (its mirror hides the alternation of the support side).
   int period = map.steps_per_evaluation();
-  if (map.model_type() == "biped3d" && map.kind() == "step") period *= 2;
+  if (map.has_support_side() && map.kind() == "step") period *= 2;
   Eigen::VectorXd xk = g.x;
   int side = g.side;
   for (int k = 0; k < period; ++k) {
@@ -111,7 +112,7 @@ GaitReference reference_from(const Config& config, ReturnMap& map, const Eigen::
       throw std::runtime_error(std::string("the reference gait falls at step ") + std::to_string(k + 1) + ": " +
                                outcome_name(s.outcome) + " (" + s.detail + ")");
     xk = s.x_plus;
-    if (map.model_type() == "biped3d") side = -side;
+    if (map.has_support_side()) side = -side;
     g.orbit.push_back(xk);
     g.orbit_sides.push_back(side);
     g.step_times.push_back(s.duration);

@@ -1,50 +1,54 @@
-// The model's keys and ModelOptions::from_config (scenario/model_options.hpp). Table I of the paper
-// gives biped3d's defaults; the compass gait's are Goswami's.
+// The model's keys and ModelOptions::from_config (scenario/model_options.hpp): model.type's choices and
+// the models' own keys are gathered from the model registry (scenario/models.hpp).
 #include "stridemap/scenario/model_options.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <map>
+#include <stdexcept>
+
+#include "stridemap/scenario/models.hpp"
 
 namespace stridemap {
 
 KeyGroup model_keys() {
-  return {
-        required_in_file(string_key("model.type", "biped3d", {"biped3d", "compass_gait", "simplest_walker"},
-            "walking model: the paper's 3D biped, the planar compass gait, or Garcia's simplest walker (required in a config file)")),
-        number_key("model.m1", "kg", 5.0, 1e-6, 1e4, "biped3d: stance-leg point mass at the leg midpoint (Table I)"),
-        number_key("model.m2", "kg", 10.0, 1e-6, 1e4, "biped3d: pelvis point mass at the pelvis midpoint (Table I)"),
-        number_key("model.m3", "kg", 5.0, 1e-6, 1e4, "biped3d: swing-leg point mass at the leg midpoint (Table I)"),
-        number_key("model.l1", "m", 1.0, 1e-3, 100, "biped3d: stance-leg length (Table I)"),
-        number_key("model.l2", "m", 0.3, 1e-3, 100, "biped3d: pelvis length (Table I)"),
-        number_key("model.l3", "m", 1.0, 1e-3, 100,
-            "biped3d: swing-leg length (Table I); heel strike on flat ground needs l3 = l1 for the mirror"),
-        number_key("model.g", "m/s^2", 9.81, 1e-6, 1e3, "gravitational acceleration (biped3d, compass_gait)"),
-        number_key("model.leg_mass", "kg", 5.0, 1e-6, 1e4, "compass_gait: leg point mass m"),
-        number_key("model.hip_mass", "kg", 10.0, 0.0, 1e4, "compass_gait: hip point mass m_h"),
-        number_key("model.a", "m", 0.5, 0.0, 100, "compass_gait: distance from the foot to the leg mass"),
-        number_key("model.b", "m", 0.5, 1e-3, 100,  // a leg of a nanometre walked at 1e5 rad/s
-            "compass_gait: distance from the leg mass to the hip"),
-        number_key("ground.slope", "rad", 0.0, -0.5, 0.5,
-            "ground slope, downhill positive; the paper's controlled gaits walk on level ground (0)"),
-  };
+  std::vector<std::string> names;
+  for (const ModelInfo& m : registered_models()) names.push_back(m.name);
+  KeyGroup g = {required_in_file(string_key("model.type", names.front(), names,
+      "walking model: " + model_summaries() + " (required in a config file)"))};
+  std::map<std::string, std::vector<std::string>> readers;
+  for (const ModelInfo& m : registered_models())
+    for (const ParamSpec& p : m.parameters) {
+      if (p.key.rfind("model.", 0) != 0)
+        throw std::logic_error("internal: model " + m.name + " declares " + p.key + " (model keys start with model.)");
+      auto it = std::find_if(g.begin(), g.end(), [&](const ParamSpec& q) { return q.key == p.key; });
+      if (it == g.end()) {
+        g.push_back(p);
+      } else if (it->type != p.type || it->default_text != p.default_text || it->min != p.min || it->max != p.max ||
+                 it->units != p.units) {
+        throw std::logic_error("internal: model " + m.name + " declares " + p.key + " differently from " +
+                               readers[p.key].front());
+      }
+      readers[p.key].push_back(m.name);
+    }
+  for (ParamSpec& p : g) {
+    const auto it = readers.find(p.key);
+    if (it == readers.end() || it->second.size() < 2) continue;
+    std::string list;
+    for (const std::string& n : it->second) list += (list.empty() ? "" : ", ") + n;
+    p.doc += " (" + list + ")";
+  }
+  g.push_back(number_key("ground.slope", "rad", 0.0, -0.5, 0.5,
+      "ground slope, downhill positive; the paper's controlled gaits walk on level ground (0)"));
+  return g;
 }
-
-namespace {
-// The model.* keys each model reads: a key of another model's is an error, not silently ignored.
-const std::vector<std::string>& keys_of_model(const std::string& type) {
-  static const std::map<std::string, std::vector<std::string>> keys = {
-      {"biped3d", {"model.m1", "model.m2", "model.m3", "model.l1", "model.l2", "model.l3", "model.g"}},
-      {"compass_gait", {"model.leg_mass", "model.hip_mass", "model.a", "model.b", "model.g"}},
-      {"simplest_walker", {}}};
-  return keys.at(type);
-}
-}  // namespace
 
 ModelOptions ModelOptions::from_config(const Config& c) {
   ModelOptions o;
   o.type = c.string("model.type");
-  const std::vector<std::string>& own = keys_of_model(o.type);
+  // The model.* keys each model reads: a key of another model's is an error, not silently ignored.
+  const ModelInfo& info = model_info(o.type);
+  std::vector<std::string> own;
+  for (const ParamSpec& p : info.parameters) own.push_back(p.key);
   for (const std::string& key : c.keys())
     if (key.rfind("model.", 0) == 0 && key != "model.type" && std::find(own.begin(), own.end(), key) == own.end()) {
       std::string list;
@@ -53,24 +57,6 @@ ModelOptions ModelOptions::from_config(const Config& c) {
                         (list.empty() ? "none; the slope is ground.slope" : list) + ")");
     }
   o.slope = c.number("ground.slope");
-  Biped3dParams& p = o.biped3d;
-  p.m1 = c.number("model.m1");
-  p.m2 = c.number("model.m2");
-  p.m3 = c.number("model.m3");
-  p.l1 = c.number("model.l1");
-  p.l2 = c.number("model.l2");
-  p.l3 = c.number("model.l3");
-  p.g = c.number("model.g");
-  CompassGaitParams& cg = o.compass_gait;
-  cg.m = c.number("model.leg_mass");
-  cg.mh = c.number("model.hip_mass");
-  cg.a = c.number("model.a");
-  cg.b = c.number("model.b");
-  cg.g = c.number("model.g");
-  if (o.type == "biped3d" && std::abs(p.l1 - p.l3) > 1e-12)
-    throw ConfigError("model.l3: must equal model.l1 (" + std::to_string(p.l1) +
-                      "): with unequal legs the relabelled walker does not stand on flat ground after heel strike");
-  if (o.type == "compass_gait" && cg.a + cg.b <= 0.0) throw ConfigError("model.a: leg length a + b must be positive");
   return o;
 }
 

@@ -15,6 +15,8 @@
 // bit for bit and costs one predictable branch.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <Eigen/Dense>
 #include <limits>
 #include <string>
@@ -29,7 +31,9 @@
 #include "stridemap/hybrid/disturbance.hpp"
 #include "stridemap/hybrid/events.hpp"
 #include "stridemap/hybrid/fall_limits.hpp"
+#include "stridemap/hybrid/walker_traits.hpp"
 #include "stridemap/model/biped3d.hpp"
+#include "stridemap/model/biped3d_description.hpp"
 #include "stridemap/model/biped3d_impact.hpp"
 
 namespace stridemap {
@@ -55,12 +59,13 @@ struct Biped3dTorques {
   Eigen::Vector3d total() const { return dcp + g + ef + lock + roll; }
 };
 
-class Biped3dSystem : public EventLayout {
+class Biped3dSystem : public EventLayout, public WalkerTraits {
  public:
   static constexpr int N = 6;
   static constexpr int nq = 3;
   using State = Eigen::Matrix<double, N, 1>;
   template <class T> using StateT = Eigen::Matrix<T, N, 1>;
+  using Description = Biped3dDescription;  // the same walker through the interface (tested equal)
 
   Biped3dSystem() = default;
   Biped3dSystem(const Biped3d& model, const Biped3dControl& control, const FallLimits& falls)
@@ -72,6 +77,17 @@ class Biped3dSystem : public EventLayout {
   static const char* name() { return "biped3d"; }
   static std::vector<std::string> coordinate_names() { return {"q1", "q2", "q3", "qd1", "qd2", "qd3"}; }
   bool time_dependent() const { return control_.spline_roll; }
+
+  // the model registry's hooks (hybrid/walker_traits.hpp); build() in scenario/model_setup.cpp
+  static constexpr bool has_support_side = true;
+  static constexpr bool has_controller = true;
+  static const char* summary() { return Description::summary(); }
+  static KeyGroup parameter_keys() { return Description::parameters(); }
+  static double leg_length(const Config& c) { return c.number("model.l1"); }
+  static Biped3dSystem build(const Config& c, FallLimits falls, SystemSetup& setup);
+  void describe(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, nlohmann::json& out) const;
+  void impact_report(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, bool inverse,
+                     nlohmann::json& out) const;
 
   // Plant/controller differences (see the header comment). The controller model must have the
   // plant's structure (same equations); torque limits apply to the total commanded torque of each

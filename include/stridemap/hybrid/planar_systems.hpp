@@ -2,6 +2,8 @@
 // (hybrid/events.hpp: EventLayout). State x = (q, qd) with q as in the model headers.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <Eigen/Dense>
 #include <stdexcept>
 #include <string>
@@ -10,17 +12,21 @@
 #include "stridemap/hybrid/disturbance.hpp"
 #include "stridemap/hybrid/events.hpp"
 #include "stridemap/hybrid/fall_limits.hpp"
+#include "stridemap/hybrid/walker_traits.hpp"
 #include "stridemap/model/compass_gait.hpp"
+#include "stridemap/model/compass_gait_description.hpp"
 #include "stridemap/model/simplest_walker.hpp"
+#include "stridemap/model/simplest_walker_description.hpp"
 
 namespace stridemap {
 
-class CompassGaitSystem : public EventLayout {
+class CompassGaitSystem : public EventLayout, public WalkerTraits {
  public:
   static constexpr int N = 4;
   static constexpr int nq = 2;
   using State = Eigen::Matrix<double, N, 1>;
   template <class T> using StateT = Eigen::Matrix<T, N, 1>;
+  using Description = CompassGaitDescription;  // the same walker through the interface (tested equal)
 
   CompassGaitSystem() = default;
   CompassGaitSystem(const CompassGait& model, const FallLimits& falls) : model_(model), falls_(falls) {}
@@ -29,6 +35,15 @@ class CompassGaitSystem : public EventLayout {
   static const char* name() { return "compass_gait"; }
   static std::vector<std::string> coordinate_names() { return {"q_stance", "q_hip", "qd_stance", "qd_hip"}; }
   bool time_dependent() const { return false; }
+
+  // the model registry's hooks (hybrid/walker_traits.hpp); build() in scenario/model_setup.cpp
+  static const char* summary() { return Description::summary(); }
+  static KeyGroup parameter_keys() { return Description::parameters(); }
+  static double leg_length(const Config& c) { return c.number("model.a") + c.number("model.b"); }
+  static CompassGaitSystem build(const Config& c, FallLimits falls, SystemSetup& setup);
+  void describe(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, nlohmann::json& out) const;
+  void impact_report(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, bool inverse,
+                     nlohmann::json& out) const;
 
   // Per-step disturbance (hybrid/disturbance.hpp): landing height and slope; no controller.
   void apply_step_disturbance(const StepDisturbance& d) {
@@ -90,12 +105,13 @@ class CompassGaitSystem : public EventLayout {
   double ground_height_ = 0.0;  // landing height of this step's heel strike [m]
 };
 
-class SimplestWalkerSystem : public EventLayout {
+class SimplestWalkerSystem : public EventLayout, public WalkerTraits {
  public:
   static constexpr int N = 4;
   static constexpr int nq = 2;
   using State = Eigen::Matrix<double, N, 1>;
   template <class T> using StateT = Eigen::Matrix<T, N, 1>;
+  using Description = SimplestWalkerDescription;  // the same walker through the interface (tested equal)
 
   SimplestWalkerSystem() = default;
   SimplestWalkerSystem(const SimplestWalker& model, const FallLimits& falls) : model_(model), falls_(falls) {}
@@ -104,6 +120,21 @@ class SimplestWalkerSystem : public EventLayout {
   static const char* name() { return "simplest_walker"; }
   static std::vector<std::string> coordinate_names() { return {"theta", "phi", "theta_dot", "phi_dot"}; }
   bool time_dependent() const { return false; }
+
+  // the model registry's hooks (hybrid/walker_traits.hpp); build() in scenario/model_setup.cpp
+  static constexpr bool has_push_model = false;  // the massless swing leg's response to a hip impulse is undefined
+  static constexpr bool dimensionless = true;    // time in sqrt(l/g), lengths in leg lengths
+  static int impact_structural_zeros() { return 2; }
+  static std::string impact_structural_zero_explanation() {
+    return "2 from the impact map (theta+, phi+ depend on theta- alone: the image is 2-dimensional)";
+  }
+  static const char* summary() { return Description::summary(); }
+  static KeyGroup parameter_keys() { return Description::parameters(); }
+  static double leg_length(const Config&) { return 1.0; }  // scaled by its leg
+  static SimplestWalkerSystem build(const Config& c, FallLimits falls, SystemSetup& setup);
+  void describe(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, nlohmann::json& out) const;
+  void impact_report(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, bool inverse,
+                     nlohmann::json& out) const;
 
   // Per-step disturbance (hybrid/disturbance.hpp): landing height [leg lengths] and slope.
   void apply_step_disturbance(const StepDisturbance& d) {

@@ -16,6 +16,7 @@ namespace stridemap {
 struct SimplestWalkerDescription {
   static constexpr int nq = 2;
   static constexpr int dim = 2;
+  static constexpr bool dimensionless = true;
   static const char* name() { return "simplest_walker"; }
   static const char* summary() { return "Garcia's simplest walker"; }
   static std::vector<Coordinate> coordinates() { return {{"theta", "rad", "theta_dot"}, {"phi", "rad", "phi_dot"}}; }

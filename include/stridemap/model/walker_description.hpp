@@ -36,7 +36,8 @@
 // and optionally
 //
 //   static int side_after(int side);   the support side after a heel strike (default: unchanged; a
-//                                      spatial walker with a left and a right leg returns -side)
+//                                      spatial walker with a left and a right leg returns -side, and
+//                                      then has a support side: initial.side, the stride map)
 //   static Eigen::Matrix<double, nq, 1> mirror_signs();  the left/right mirror on q and qd (default:
 //                                      the identity, no mirror); declared mirrors are tested
 //   template <class T> T arming(q, side) const;  upward zero arms heel strike (default: the swing
@@ -45,6 +46,7 @@
 //                                      (default: none, the model has no push model)
 //   static void rotate_frame(Eigen::Matrix<double, nq, 1>& q, double angle);  the same configuration
 //                                      on ground turned by `angle` (slope changes; default: none)
+//   static constexpr bool dimensionless = true;  time in sqrt(l/g), lengths in leg lengths
 //
 // The impact at heel strike is rigid and plastic, the new contact sticks and the old one is released
 // (derived_dynamics.hpp: DerivedModel::impact). Mode and guard layout is the shared one of
@@ -95,6 +97,11 @@ struct has_push_point<
     : std::true_type {};
 
 template <class D, class = void>
+struct is_dimensionless : std::false_type {};
+template <class D>
+struct is_dimensionless<D, std::void_t<decltype(D::dimensionless)>> : std::bool_constant<D::dimensionless> {};
+
+template <class D, class = void>
 struct has_rotate_frame : std::false_type {};
 template <class D>
 struct has_rotate_frame<D, std::void_t<decltype(D::rotate_frame(std::declval<QVec<D>&>(), 0.0))>> : std::true_type {};
@@ -106,6 +113,9 @@ struct DescriptionTraits {
   static constexpr bool has_push_model = description_detail::has_push_point<D>::value;
   static constexpr bool can_rotate_frame = description_detail::has_rotate_frame<D>::value;
   static constexpr bool declares_mirror = description_detail::has_mirror_signs<D>::value;
+  // declares side_after (a left and a right support, swapped at every heel strike)
+  static constexpr bool alternates_side = description_detail::has_side_after<D>::value;
+  static constexpr bool dimensionless = description_detail::is_dimensionless<D>::value;
   static int side_after(int side) {
     if constexpr (description_detail::has_side_after<D>::value) {
       return D::side_after(side);

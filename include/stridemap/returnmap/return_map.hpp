@@ -89,6 +89,8 @@ class ReturnMap {
   virtual ~ReturnMap() = default;
   virtual int dim() const = 0;
   virtual std::string model_type() const = 0;
+  // A left and a right support, mirror images (hybrid/walker_traits.hpp): the step map mirrors back.
+  virtual bool has_support_side() const = 0;
   virtual std::string kind() const = 0;  // "step" or "stride"
   // An independent copy (same config, parameters and integrator) for another thread.
   virtual std::unique_ptr<ReturnMap> clone() const = 0;

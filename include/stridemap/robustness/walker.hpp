@@ -36,6 +36,7 @@ class DisturbedWalker {
   virtual ~DisturbedWalker() = default;
   virtual int dim() const = 0;
   virtual std::string model_type() const = 0;
+  virtual bool has_support_side() const = 0;  // heel strike switches the support side (hybrid/walker_traits.hpp)
   virtual std::vector<std::string> coordinate_names() const = 0;
   virtual int initial_side() const = 0;   // initial.side (planar: +1)
   virtual Eigen::VectorXd initial_state() const = 0;

@@ -1,24 +1,23 @@
-// The walking model chosen by the config: model.type, its parameters and the ground slope (keys
-// declared in scenario/model_options.cpp, read there and nowhere else).
+// The walking model chosen by the config: model.type and the ground slope. model.type's choices and
+// every model's own model.* keys come from the model registry (scenario/models.hpp); each model reads
+// its keys itself (its description or system's build()).
 #pragma once
 
 #include <string>
 
 #include "stridemap/config/keys.hpp"
-#include "stridemap/model/biped3d.hpp"
-#include "stridemap/model/compass_gait.hpp"
 
 namespace stridemap {
 
 struct ModelOptions {
-  std::string type;       // model.type: biped3d | compass_gait | simplest_walker
-  double slope = 0.0;     // ground.slope [rad], downhill positive
-  Biped3dParams biped3d;  // model.m1..m3, l1..l3, g
-  CompassGaitParams compass_gait;  // model.leg_mass, hip_mass, a, b, g
-  // Reads and checks the keys (l3 = l1 for biped3d's mirror, a + b > 0); ConfigError names the key.
+  std::string type;    // model.type: one of the registered models
+  double slope = 0.0;  // ground.slope [rad], downhill positive
+  // Reads model.type and ground.slope and refuses a model.* key of another model (ConfigError naming it).
   static ModelOptions from_config(const Config& c);
 };
 
+// model.type, every registered model's keys in registration order (a key read by several models once,
+// its documentation naming them), ground.slope.
 KeyGroup model_keys();
 
 }  // namespace stridemap

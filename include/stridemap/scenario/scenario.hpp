@@ -1,7 +1,7 @@
 // From a validated Config to the objects that run: the hybrid system (model + control + falls), the
 // initial state, the integrator options and the return-map choice. All model-dependent checks
-// (vector lengths, l1 = l3 for biped3d's mirror) happen here or in the options the scenario reads,
-// with messages naming the key.
+// (vector lengths, l1 = l3 for biped3d's mirror) happen here, in the registered system's build()
+// (scenario/models.hpp) or in the options the scenario reads, with messages naming the key.
 #pragma once
 
 #include <Eigen/Dense>
@@ -9,19 +9,16 @@
 #include <variant>
 
 #include "stridemap/config/keys.hpp"
-#include "stridemap/hybrid/biped3d_system.hpp"
 #include "stridemap/hybrid/integrator.hpp"
-#include "stridemap/hybrid/planar_systems.hpp"
 #include "stridemap/scenario/control_options.hpp"
+#include "stridemap/scenario/models.hpp"
 
 namespace stridemap {
-
-using AnySystem = std::variant<Biped3dSystem, CompassGaitSystem, SimplestWalkerSystem>;
 
 struct Scenario {
   Config config;
   std::string model_type;
-  AnySystem system;
+  AnySystem system;     // one of the registered systems (scenario/models.hpp)
   Eigen::VectorXd x0;  // post-impact state of the first step
   Mode mode0;
   IntegratorOptions integrator;

@@ -43,7 +43,7 @@ CycleLinearisation linearise_at_cycle(const Config& config, const GaitReference&
   auto map = make_return_map(config);
   auto walker = make_walker(config);
   CycleLinearisation lin;
-  lin.biped = map->model_type() == "biped3d";
+  lin.biped = map->has_support_side();
   auto one_step = [&](const Eigen::VectorXd& x, const StepDisturbance* d, bool& fell) {
     const StepSummary s = walker->step(x, ref.side, d);
     fell = s.outcome != Outcome::kWalking;

@@ -1,0 +1,268 @@
+// A described walker (model/walker_description.hpp) as a hybrid system: the vector field, the impact
+// and all their derivatives come from model/derived_dynamics.hpp; events follow hybrid/events.hpp
+// (the declared arming guard, e.g. legs pass; touchdown of the declared next contact; the hip below
+// falls.min_hip_height); disturbances follow hybrid/disturbance.hpp. Passive: no controller.
+// Registering DerivedSystem<D> (scenario/models.hpp) gives the walker every command of stridemap.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "stridemap/config/config.hpp"
+#include "stridemap/hybrid/disturbance.hpp"
+#include "stridemap/hybrid/events.hpp"
+#include "stridemap/hybrid/fall_limits.hpp"
+#include "stridemap/hybrid/walker_traits.hpp"
+#include "stridemap/model/derived_dynamics.hpp"
+
+namespace stridemap {
+
+template <class D>
+class DerivedSystem : public EventLayout, public WalkerTraits {
+ public:
+  using Description = D;
+  using Model = DerivedModel<D>;
+  static constexpr int nq = D::nq;
+  static constexpr int N = 2 * nq;
+  static constexpr int dim = D::dim;
+  using State = Eigen::Matrix<double, N, 1>;
+  template <class T> using StateT = Eigen::Matrix<T, N, 1>;
+  using Q = Eigen::Matrix<double, nq, 1>;
+  template <class T> using QT = Eigen::Matrix<T, nq, 1>;
+
+  static constexpr bool has_support_side = DescriptionTraits<D>::alternates_side;
+  static constexpr bool has_push_model = DescriptionTraits<D>::has_push_model;
+  static constexpr bool dimensionless = DescriptionTraits<D>::dimensionless;
+
+  DerivedSystem() = default;
+  DerivedSystem(const Model& model, const FallLimits& falls) : model_(model), falls_(falls) {}
+  const Model& model() const { return model_; }
+  const FallLimits& falls() const { return falls_; }
+  static const char* name() { return D::name(); }
+  static const char* summary() { return D::summary(); }
+  static std::vector<std::string> coordinate_names() {
+    std::vector<std::string> n;
+    for (const Coordinate& c : D::coordinates()) n.push_back(c.name);
+    for (const Coordinate& c : D::coordinates()) n.push_back(c.rate_name);
+    return n;
+  }
+  bool time_dependent() const { return false; }
+
+  // ---- the model registry's hooks (hybrid/walker_traits.hpp)
+  static KeyGroup parameter_keys() { return D::parameters(); }
+  static double leg_length(const Config& c) { return D(c).template hip_height<double>(Q::Zero()); }
+  static DerivedSystem build(const Config& c, FallLimits falls, SystemSetup& setup) {
+    const D d(c);
+    setup.x0 = initial_state_from_config(c, d.default_q(), d.default_qd());
+    setup.mode0.side = has_support_side && c.string("initial.side") == "left" ? -1 : 1;
+    return DerivedSystem(Model(d, c.number("ground.slope")), falls);
+  }
+
+  // ---- disturbances (hybrid/disturbance.hpp)
+  void apply_step_disturbance(const StepDisturbance& d) {
+    ground_height_ = d.ground_height;
+    if (d.slope_offset != 0.0) model_.set_slope(model_.slope() + d.slope_offset);
+  }
+  double ground_height() const { return ground_height_; }
+  Q push_velocity_change(const State& x, const Mode& mode, const Eigen::Vector3d& P) const {
+    Eigen::Matrix<double, dim, 1> p;
+    if constexpr (dim == 2) {
+      p << P[0], P[2];
+    } else {
+      p = P;
+    }
+    return model_.push_velocity_change(Q(x.template head<nq>()), mode.side, p);
+  }
+  static void rotate_frame(State& x, double angle) {
+    if constexpr (DescriptionTraits<D>::can_rotate_frame) {
+      Q q = x.template head<nq>();
+      D::rotate_frame(q, angle);
+      x.template head<nq>() = q;
+    } else {
+      throw std::runtime_error(std::string(D::name()) + ": the description declares no rotate_frame (slope changes)");
+    }
+  }
+
+  // ---- the hybrid system
+  template <class T>
+  void rhs(double, const StateT<T>& x, const Mode& mode, StateT<T>& xd) const {
+    const QT<T> q = x.template head<nq>(), qd = x.template tail<nq>();
+    xd.template head<nq>() = qd;
+    xd.template tail<nq>() = model_.acceleration(q, qd, mode.side);
+  }
+  template <class T>
+  T guard(int root, const StateT<T>& x, const Mode& mode) const {
+    const QT<T> q = x.template head<nq>();
+    const D& d = model_.description();
+    switch (root) {
+      case kHeelStrike:
+        return mode.armed ? T(d.template swing_contact<T>(q, mode.side)[dim - 1] - ground_height_) : T(1.0);
+      case kLegsPass: return mode.armed ? T(1.0) : arming<T>(q, mode.side);
+      case kHipLow: return d.template hip_height<T>(q) - falls_.min_hip_height;
+      default: return T(1.0);
+    }
+  }
+  void guards(const State& x, const Mode& mode, double* g) const {
+    for (int i = 0; i < kRoots; ++i) g[i] = guard<double>(i, x, mode);
+  }
+  template <class T>
+  StateT<T> reset(const StateT<T>& xm, const Mode& mode) const {
+    const auto r = model_.impact(QT<T>(xm.template head<nq>()), QT<T>(xm.template tail<nq>()), mode.side);
+    StateT<T> xp;
+    xp << r.q_plus, r.qd_plus;
+    return xp;
+  }
+  ImpactOutcome<N> impact(const State& xm, const Mode& mode) const {
+    const Q q = xm.template head<nq>(), qd = xm.template tail<nq>();
+    const auto r = model_.impact(q, qd, mode.side);
+    ImpactOutcome<N> out;
+    out.x_plus << r.q_plus, r.qd_plus;
+    out.mode_plus = Mode{r.side_plus, false, false};
+    out.impulse = ground_vector(r.impulse);
+    out.step_length = model_.description().template swing_contact<double>(q, mode.side)[0];
+    out.kinetic_energy_loss = model_.kinetic_energy(q, qd, mode.side) -
+                              model_.kinetic_energy(Q(r.q_plus), Q(r.qd_plus), r.side_plus);
+    const double tol = 1e-9;
+    if (r.impulse[dim - 1] < -tol) {
+      out.valid = false;
+      out.invalid_reason = "negative normal impulse at heel strike";
+    } else if (r.trailing_velocity[dim - 1] < -tol) {
+      out.valid = false;
+      out.invalid_reason = "trailing foot would be pulled into the ground";
+    }
+    return out;
+  }
+  static State mirror(const State& x) {
+    const Q s = DescriptionTraits<D>::mirror_signs();
+    State y = x;
+    for (int i = 0; i < nq; ++i) {
+      y[i] *= s[i];
+      y[nq + i] *= s[i];
+    }
+    return y;
+  }
+  static std::vector<std::string> channel_names() {
+    if constexpr (dim == 2) {
+      return {"energy", "com_x", "com_z", "toe_height"};
+    } else {
+      return {"energy", "com_x", "com_y", "com_z", "toe_height"};
+    }
+  }
+  void channels(double, const State& x, const Mode& mode, double* out) const {
+    const Q q = x.template head<nq>(), qd = x.template tail<nq>();
+    int k = 0;
+    out[k++] = model_.energy(q, qd, mode.side);
+    const Eigen::Matrix<double, dim, 1> c = model_.com(q, mode.side);
+    for (int i = 0; i < dim; ++i) out[k++] = c[i];
+    out[k++] = model_.description().template swing_contact<double>(q, mode.side)[dim - 1];
+  }
+  double hip_height(const State& x) const { return model_.description().template hip_height<double>(Q(x.template head<nq>())); }
+
+  // ---- `stridemap model` and `stridemap impact`
+  void describe(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int side, nlohmann::json& j) const {
+    const Q q = qv, qd = qdv;
+    if (!has_support_side) side = 1;
+    if (has_support_side) j["side"] = side_name(side);
+    j["M"] = matrix_json(model_.mass_matrix(q, side));
+    j["C"] = matrix_json(model_.coriolis(q, qd, side));
+    j["g"] = vector_json(model_.gravity(q, side));
+    if (model_.orders() > 1)
+      j["note"] = std::string(D::name()) + " is a massless limit: each row of M, C, g is taken at its own order";
+    j["qdd"] = vector_json(model_.acceleration(q, qd, side));
+    j["kinetic_energy"] = model_.kinetic_energy(q, qd, side);
+    j["potential_energy"] = model_.potential_energy(q, side);
+    const Eigen::Matrix<double, dim, 1> toe = model_.description().template swing_contact<double>(q, side);
+    j["toe_height"] = toe[dim - 1];
+    j["toe_forward"] = toe[0];
+    j["com"] = vector_json(model_.com(q, side));
+    const Eigen::Vector3d L = model_.angular_momentum(q, qd, side, Eigen::Matrix<double, dim, 1>::Zero());
+    if constexpr (dim == 2) {
+      j["angular_momentum_about_stance_foot"] = L[1];
+    } else {
+      j["angular_momentum_about_stance_foot"] = vector_json(L);
+    }
+  }
+  void impact_report(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int side, bool inverse,
+                     nlohmann::json& j) const {
+    Q q = qv, qd = qdv;
+    if (!has_support_side) side = 1;
+    if (inverse) {  // input is post-impact on `side`: the impact is linear in the rates, qd+ = A(q-) qd-
+      const Q qm = model_.unrelabel(q);
+      int sm = side;
+      if (DescriptionTraits<D>::side_after(side) != side) sm = -side;
+      Eigen::Matrix<double, nq, nq> A;
+      for (int k = 0; k < nq; ++k) A.col(k) = model_.impact(qm, Q(Q::Unit(k)), sm).qd_plus;
+      j["q_plus"] = vector_json(q);
+      j["qd_plus"] = vector_json(qd);
+      qd = A.partialPivLu().solve(qd);
+      q = qm;
+      side = sm;
+    }
+    const auto r = model_.impact(q, qd, side);
+    j["q_minus"] = vector_json(q);
+    j["qd_minus"] = vector_json(qd);
+    if (has_support_side) {
+      j["side_minus"] = side_name(side);
+      j["side_plus"] = side_name(r.side_plus);
+    }
+    if (!inverse) {
+      j["q_plus"] = vector_json(r.q_plus);
+      j["qd_plus"] = vector_json(r.qd_plus);
+    }
+    j["q"] = inverse ? j["q_minus"] : j["q_plus"];
+    j["qd"] = inverse ? j["qd_minus"] : j["qd_plus"];
+    j["impulse"] = vector_json(r.impulse);
+    j["trailing_foot_velocity"] = vector_json(r.trailing_velocity);
+    j["kinetic_energy_before"] = model_.kinetic_energy(q, qd, side);
+    j["kinetic_energy_after"] = model_.kinetic_energy(Q(r.q_plus), Q(r.qd_plus), r.side_plus);
+    State x;
+    x << q, qd;
+    const ImpactOutcome<N> out = impact(x, Mode{side, true, false});
+    j["valid"] = out.valid;
+    if (!out.valid) j["invalid_reason"] = out.invalid_reason;
+  }
+
+ private:
+  template <class T>
+  T arming(const QT<T>& q, int side) const {
+    if constexpr (description_detail::has_arming<D>::value) {
+      return model_.description().template arming<T>(q, side);
+    } else {
+      return model_.description().template swing_contact<T>(q, side)[0];
+    }
+  }
+  static Eigen::Vector3d ground_vector(const Eigen::Matrix<double, dim, 1>& v) {
+    if constexpr (dim == 2) {
+      return Eigen::Vector3d(v[0], v[1], 0.0);  // planar impulses are (x, z, 0) (hybrid/events.hpp)
+    } else {
+      return v;
+    }
+  }
+  template <class M>
+  static nlohmann::json matrix_json(const M& m) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int i = 0; i < m.rows(); ++i) {
+      nlohmann::json r = nlohmann::json::array();
+      for (int k = 0; k < m.cols(); ++k) r.push_back(m(i, k));
+      rows.push_back(r);
+    }
+    return rows;
+  }
+  template <class V>
+  static nlohmann::json vector_json(const V& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+    return a;
+  }
+
+  Model model_;
+  FallLimits falls_;
+  double ground_height_ = 0.0;  // landing height of this step's heel strike
+};
+
+}  // namespace stridemap
