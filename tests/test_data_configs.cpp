@@ -27,6 +27,7 @@ const std::map<std::string, Expectation>& expectations() {
       {"passive_3d.yaml", {false, "unstable"}},
       {"compass_gait.yaml", {true, "stable"}},
       {"simplest_walker.yaml", {true, "stable"}},
+      {"rimless_wheel.yaml", {true, "stable"}},
   };
   return e;
 }
