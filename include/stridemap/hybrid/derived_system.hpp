@@ -113,15 +113,13 @@ class DerivedSystem : public EventLayout, public WalkerTraits {
   template <class T>
   StateT<T> reset(const StateT<T>& xm, const Mode& mode) const {
     const auto r = model_.impact(QT<T>(xm.template head<nq>()), QT<T>(xm.template tail<nq>()), mode.side);
-    StateT<T> xp;
-    xp << r.q_plus, r.qd_plus;
-    return xp;
+    return join<T>(r.q_plus, r.qd_plus);
   }
   ImpactOutcome<N> impact(const State& xm, const Mode& mode) const {
     const Q q = xm.template head<nq>(), qd = xm.template tail<nq>();
     const auto r = model_.impact(q, qd, mode.side);
     ImpactOutcome<N> out;
-    out.x_plus << r.q_plus, r.qd_plus;
+    out.x_plus = join<double>(r.q_plus, r.qd_plus);
     out.mode_plus = Mode{r.side_plus, false, false};
     out.impulse = ground_vector(r.impulse);
     out.step_length = model_.description().template swing_contact<double>(q, mode.side)[0];
@@ -220,14 +218,22 @@ class DerivedSystem : public EventLayout, public WalkerTraits {
     j["trailing_foot_velocity"] = vector_json(r.trailing_velocity);
     j["kinetic_energy_before"] = model_.kinetic_energy(q, qd, side);
     j["kinetic_energy_after"] = model_.kinetic_energy(Q(r.q_plus), Q(r.qd_plus), r.side_plus);
-    State x;
-    x << q, qd;
-    const ImpactOutcome<N> out = impact(x, Mode{side, true, false});
+    const ImpactOutcome<N> out = impact(join<double>(q, qd), Mode{side, true, false});
     j["valid"] = out.valid;
     if (!out.valid) j["invalid_reason"] = out.invalid_reason;
   }
 
  private:
+  // (q, qd) element by element (the comma initialiser of a 1 x 1 block trips GCC's -Warray-bounds)
+  template <class T>
+  static StateT<T> join(const QT<T>& q, const QT<T>& qd) {
+    StateT<T> x;
+    for (int i = 0; i < nq; ++i) {
+      x[i] = q[i];
+      x[nq + i] = qd[i];
+    }
+    return x;
+  }
   template <class T>
   T arming(const QT<T>& q, int side) const {
     if constexpr (description_detail::has_arming<D>::value) {

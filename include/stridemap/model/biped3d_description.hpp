@@ -57,6 +57,13 @@ struct Biped3dDescription {
     return Biped3d(p, 0.0).points(q, side).pelvis;
   }
   static void rotate_frame(Eigen::Vector3d& q, double angle) { q[1] -= angle; }
+  // The axes about which the impact conserves the angular momentum about the new contact: the roll
+  // axis x and the rolled pitch axis R(q1) y (the flat foot holds yaw; model/biped3d_impact.hpp).
+  Eigen::Matrix<double, 3, 2> momentum_axes(const Eigen::Vector3d& q_plus) const {
+    Eigen::Matrix<double, 3, 2> a;
+    a << 1.0, 0.0, 0.0, std::cos(q_plus[0]), 0.0, -std::sin(q_plus[0]);
+    return a;
+  }
 };
 
 }  // namespace stridemap

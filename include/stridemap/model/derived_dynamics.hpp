@@ -105,13 +105,14 @@ class DerivedModel {
   const std::array<int, nq>& row_order() const { return row_order_; }
   int orders() const { return orders_; }
 
-  // M, C, g at once (the vector field's terms), row i at row_order()[i].
+  // M, C, g at once (the vector field's terms), row i at row_order()[i]; or (only_order >= 0) the
+  // full matrices of the bodies of one order.
   template <class T> struct Terms {
     Mat<T> M, C;
     Vec<T> g;
   };
   template <class T>
-  Terms<T> terms(const Vec<T>& q, const Vec<T>& qd, int side) const {
+  Terms<T> terms(const Vec<T>& q, const Vec<T>& qd, int side, int only_order = -1) const {
     using S1 = Dual<T, nq>;
     using S2 = Dual<S1, 1>;
     Vec<S2> qs;
@@ -145,6 +146,7 @@ class DerivedModel {
           }
     };
     visit_bodies<S2>(qs, side, add);
+    if (only_order >= 0) return by[check_order(only_order)];
     Terms<T> out;
     for (int i = 0; i < nq; ++i) {
       const Terms<T>& t = by[row_order_[i]];

@@ -47,6 +47,9 @@
 //   static void rotate_frame(Eigen::Matrix<double, nq, 1>& q, double angle);  the same configuration
 //                                      on ground turned by `angle` (slope changes; default: none)
 //   static constexpr bool dimensionless = true;  time in sqrt(l/g), lengths in leg lengths
+//   Eigen::Matrix<double, 3, k> momentum_axes(q_plus) const;  spatial: the axes about which the impact
+//                                      conserves the angular momentum about the new contact (the
+//                                      physics suite checks them; planar: the y axis, always)
 //
 // The impact at heel strike is rigid and plastic, the new contact sticks and the old one is released
 // (derived_dynamics.hpp: DerivedModel::impact). Mode and guard layout is the shared one of
