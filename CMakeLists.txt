@@ -42,6 +42,7 @@ add_library(stridemap
   src/model/biped3d.cpp
   src/model/compass_gait.cpp
   src/model/simplest_walker.cpp
+  src/model/rimless_wheel.cpp
   src/control/spline_roll.cpp
   src/hybrid/cvodes_integrator.cpp
   src/hybrid/biped3d_system.cpp
@@ -52,6 +53,8 @@ add_library(stridemap
   src/registered_keys.cpp
   src/scenario/scenario.cpp
   src/scenario/model_options.cpp
+  src/scenario/models.cpp
+  src/scenario/model_setup.cpp
   src/scenario/control_options.cpp
   src/scenario/integrator_options.cpp
   src/returnmap/return_map.cpp
@@ -178,6 +181,9 @@ if(STRIDEMAP_BUILD_BENCH)
   add_executable(bench_stride_map bench/bench_stride_map.cpp)
   target_link_libraries(bench_stride_map PRIVATE stridemap benchmark::benchmark)
   target_compile_definitions(bench_stride_map PRIVATE STRIDEMAP_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_executable(bench_derived bench/bench_derived.cpp)
+  target_link_libraries(bench_derived PRIVATE stridemap benchmark::benchmark)
+  target_compile_definitions(bench_derived PRIVATE STRIDEMAP_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_executable(bench_robustness bench/bench_robustness.cpp)
   target_link_libraries(bench_robustness PRIVATE stridemap benchmark::benchmark)
   target_compile_definitions(bench_robustness PRIVATE STRIDEMAP_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
