@@ -1,6 +1,8 @@
 // biped3d closed loop: heel-strike outcome with validity checks, and trajectory channels.
 #include "stridemap/hybrid/biped3d_system.hpp"
 
+#include "stridemap/report/eigen_json.hpp"
+
 #include <ceres/jet.h>
 #include <nlohmann/json.hpp>
 
@@ -174,22 +176,6 @@ void Biped3dSystem::channels(double t, const State& x, const Mode& mode, double*
   out[k++] = tq.ef_denominator;
 }
 
-namespace {
-nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < m.rows(); ++i) {
-    nlohmann::json r = nlohmann::json::array();
-    for (int j = 0; j < m.cols(); ++j) r.push_back(m(i, j));
-    rows.push_back(r);
-  }
-  return rows;
-}
-nlohmann::json vector_json(const Eigen::VectorXd& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-}  // namespace
 
 // `stridemap model`
 void Biped3dSystem::describe(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int s, nlohmann::json& j) const {

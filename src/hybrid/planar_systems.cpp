@@ -1,6 +1,8 @@
 // Planar walkers: heel-strike outcomes with validity checks, and trajectory channels.
 #include "stridemap/hybrid/planar_systems.hpp"
 
+#include "stridemap/report/eigen_json.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -63,22 +65,6 @@ void SimplestWalkerSystem::channels(double, const State& x, const Mode&, double*
   out[1] = model_.toe_height(x.head<2>());
 }
 
-namespace {
-nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < m.rows(); ++i) {
-    nlohmann::json r = nlohmann::json::array();
-    for (int j = 0; j < m.cols(); ++j) r.push_back(m(i, j));
-    rows.push_back(r);
-  }
-  return rows;
-}
-nlohmann::json vector_json(const Eigen::VectorXd& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-}  // namespace
 
 // `stridemap model` and `stridemap impact` for the compass gait (no support side)
 void CompassGaitSystem::describe(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int, nlohmann::json& j) const {
