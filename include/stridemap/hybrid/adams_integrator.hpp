@@ -587,7 +587,8 @@ class AdamsIntegrator final : public ModeIntegrator {
     double etaqm1 = 0.0, etaqp1 = 0.0;
     if (q_ > 1) {
       double ddn = wrms(z_[q_]) * tq_[1];
-      if (errcon_s_) ddn = std::max(ddn, wrms_s(zs_[q_]) * tq_[1]);
+      if constexpr (Sens)  // compiled only where zs_ holds N x N sensitivities
+        if (errcon_s_) ddn = std::max(ddn, wrms_s(zs_[q_]) * tq_[1]);
       etaqm1 = 1.0 / (std::pow(kBias1 * ddn, 1.0 / q_) + kAddon);
     }
     if (q_ != qmax_ && saved_tq5_ != 0.0) {
