@@ -11,6 +11,8 @@
 #include "stridemap/fixedpoint/fixed_point.hpp"
 #include "stridemap/report/stability_report.hpp"
 #include "stridemap/returnmap/return_map.hpp"
+#include "stridemap/scenario/scenario.hpp"
+#include "rhs_floor.hpp"
 
 using namespace stridemap;
 
@@ -33,6 +35,7 @@ void BM_StepMap(benchmark::State& st, const char* file, bool jacobian, const cha
     return;
   }
   long rhs = 0, steps = 0, calls = 0;
+  const double cpu0 = bench::cpu_seconds();
   for (auto _ : st) {
     const MapEvaluation ev = map->evaluate(fp.x, jacobian);
     benchmark::DoNotOptimize(ev.x_next.data());
@@ -42,6 +45,8 @@ void BM_StepMap(benchmark::State& st, const char* file, bool jacobian, const cha
   }
   st.counters["rhs"] = double(rhs) / double(calls);
   st.counters["steps"] = double(steps) / double(calls);
+  if (!jacobian) bench::set_floor_counters(st, build_scenario(planar_config(file, sens, tol)), bench::cpu_seconds() - cpu0,
+                                           calls, double(rhs) / double(calls));
 }
 
 void BM_Analyze(benchmark::State& st, const char* file, const char* sens) {

@@ -1,7 +1,8 @@
 // Speed of the hot path: one stride-map evaluation of the paper's controlled 3D gait (rtol 1e-10),
 // the same with sensitivities (exact Jacobian), one right-hand-side evaluation, and a full analyze.
 // Counters: rhs = right-hand-side evaluations per call, so time per call / rhs against the time of a
-// single RHS shows the overhead over the unavoidable work. Run: build/bench_stride_map.
+// single RHS shows the overhead over the unavoidable work (rhs_floor_x, bench/rhs_floor.hpp).
+// Run: build/bench_stride_map.
 #include <benchmark/benchmark.h>
 
 #include "stridemap/scenario/scenario.hpp"
@@ -9,6 +10,7 @@
 #include "stridemap/hybrid/simulator.hpp"
 #include "stridemap/report/stability_report.hpp"
 #include "stridemap/returnmap/return_map.hpp"
+#include "rhs_floor.hpp"
 
 using namespace stridemap;
 
@@ -30,6 +32,7 @@ void BM_StrideMap(benchmark::State& st, const char* method, bool jacobian, const
   const FixedPointResult fp = find_fixed_point(*map, map->initial_state());
   const Eigen::VectorXd x = fp.x;
   long rhs = 0, sens_rhs = 0, jacs = 0, steps = 0, roots = 0, calls = 0;
+  const double cpu0 = bench::cpu_seconds();
   for (auto _ : st) {
     const MapEvaluation ev = map->evaluate(x, jacobian);
     benchmark::DoNotOptimize(ev.x_next.data());
@@ -45,6 +48,8 @@ void BM_StrideMap(benchmark::State& st, const char* method, bool jacobian, const
   st.counters["field_jac"] = double(jacs) / double(calls);
   st.counters["steps"] = double(steps) / double(calls);
   st.counters["root_fn"] = double(roots) / double(calls);
+  if (!jacobian) bench::set_floor_counters(st, build_scenario(spline_config(method, sens)), bench::cpu_seconds() - cpu0,
+                                           calls, double(rhs) / double(calls));
 }
 
 void BM_RightHandSide(benchmark::State& st) {
