@@ -149,8 +149,9 @@ template void Biped3dSystem::rhs_perturbed<ceres::Jet<double, 6>>(double, const 
 
 std::vector<std::string> Biped3dSystem::channel_names() {
   std::vector<std::string> n;
-  for (const char* term : {"tau_dcp", "tau_g", "tau_ef", "tau_lock", "tau_roll", "tau_user", "tau"})
-    for (int i = 1; i <= 3; ++i) n.push_back(std::string(term) + std::to_string(i));
+  for (int channel = 0; channel <= kTorqueChannels; ++channel)  // the channels, then their sum
+    for (int i = 1; i <= 3; ++i)
+      n.push_back(std::string(channel < kTorqueChannels ? torque_channel_prefix(channel) : "tau") + std::to_string(i));
   for (const char* c : {"energy", "pitch_energy", "com_x", "com_y", "com_z", "toe_height", "ef_denominator"})
     n.push_back(c);
   return n;

@@ -3,6 +3,7 @@
 #include "stridemap/report/column_units.hpp"
 
 #include "stridemap/fixedpoint/limit_cycle.hpp"
+#include "stridemap/control/controller.hpp"
 #include "stridemap/scenario/models.hpp"
 
 #include <algorithm>
@@ -70,8 +71,9 @@ json control_figures(ReturnMap& map, const Eigen::VectorXd& x, double dt, double
   json out = json::object();
   if (col("tau_dcp1") < 0 || rows.size() < 2) return out;
   const int iqd = col("qd1"), it = col("t");
-  for (const char* term : {"tau_dcp", "tau_g", "tau_ef", "tau_lock", "tau_roll", "tau_user", "tau"}) {
-    const int c0 = col(std::string(term) + "1");
+  for (int channel = 0; channel <= kTorqueChannels; ++channel) {  // the channels, then their sum
+    const std::string term = channel < kTorqueChannels ? torque_channel_prefix(channel) : "tau";
+    const int c0 = col(term + "1");
     if (c0 < 0) continue;
     double work = 0.0, abs_work = 0.0, peak = 0.0;
     std::array<double, 3> peak_joint{0, 0, 0};
@@ -91,7 +93,7 @@ json control_figures(ReturnMap& map, const Eigen::VectorXd& x, double dt, double
       work += 0.5 * h * (power(rows[k]) + power(rows[k - 1]));
       abs_work += 0.5 * h * (std::abs(power(rows[k])) + std::abs(power(rows[k - 1])));
     }
-    if (peak == 0.0 && std::string(term) == "tau_user") continue;  // listed only when a user's term acts
+    if (peak == 0.0 && channel == kUserTorque) continue;  // listed only when a user's term acts
     out[term] = {{"mean_power", work / period},
                  {"mean_absolute_power", abs_work / period},
                  {"peak_torque", peak},

@@ -26,7 +26,9 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <string>
 #include <type_traits>
+#include <vector>
 
 #include "stridemap/hybrid/events.hpp"
 
@@ -36,6 +38,24 @@ namespace stridemap {
 // channel of a user's terms (control/pd_reference.hpp, control/runtime_controller.hpp).
 enum TorqueChannel { kDecouplingTorque, kGravityTorque, kEnergyFeedbackTorque, kLockTorque, kRollTorque, kUserTorque,
                      kTorqueChannels };
+
+// A channel's trajectory columns: <prefix>1 .. <prefix>nq; their sum over the channels is "tau".
+inline const char* torque_channel_prefix(int channel) {
+  static const char* const prefix[kTorqueChannels] = {"tau_dcp", "tau_g", "tau_ef", "tau_lock", "tau_roll", "tau_user"};
+  return prefix[channel];
+}
+
+// The names (control.terms entries) of the terms of `controller` that act, by their channel: what
+// each recorded torque column is made of (a figure names a torque by its terms, tau_user by "pd").
+template <class Controller>
+std::vector<std::vector<std::string>> acting_terms_by_channel(const Controller& controller) {
+  std::vector<std::vector<std::string>> names(kTorqueChannels);
+  controller.for_each_term([&](const auto& term) {
+    using Term = std::decay_t<decltype(term)>;
+    if (term.on) names[Term::channel].push_back(Term::name());
+  });
+  return names;
+}
 
 // What a term sees: the step time, the (measured) coordinates and rates, the mode (support side,
 // armed, locked), and the controller model's M(q) and C(q, qd) when the system has them already
