@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
 """The report page in a real browser: `stridemap report` pages (biped3d with every kind of --include
-folder, the compass gait, the simplest walker) are loaded by headless Chromium, driven through its
+folder, the compass gait, the simplest walker, the rimless wheel, the kneed walker, the PD-controlled biped) are loaded by headless Chromium, driven through its
 DevTools protocol over a pipe (--remote-debugging-pipe: no port, no websocket library, standard library
 only). Each page must load with no console error or uncaught exception and no network request beyond the
 file itself; every figure must have drawn (its canvas is not blank); the animation must advance (two
-screenshots of it a moment apart differ). Screenshots go to OUT_DIR for a person to look at.
+screenshots of it a moment apart differ); no table is clipped at 1280 px. Beyond that, what the pages drew
+against the models: the rimless wheel's N spokes (model.spokes), each spoke_length long from the hub,
+2 pi / N apart, one on the stance foot and one at the next contact, the support changing over the
+cycle; the PD-controlled biped's torque panels with every torque channel of its controller, named by
+its terms (tau_user: pd). Screenshots go to OUT_DIR for a person to look at.
 
 Usage: report_browser_test.py STRIDEMAP_BIN SOURCE_DIR [OUT_DIR]
 Chromium: /usr/bin/chromium (Debian package `chromium`, in .ci/install-deps), or $CHROMIUM.
@@ -12,7 +16,9 @@ Chromium: /usr/bin/chromium (Debian package `chromium`, in .ci/install-deps), or
 import base64
 import fcntl
 import json
+import math
 import os
+import re
 import select
 import shutil
 import subprocess
@@ -111,7 +117,70 @@ CANVAS_CHECK = """(() => Array.from(document.querySelectorAll('canvas')).map(c =
 }))()"""
 
 
-def check_page(browser, html, shots, name):
+# What the page drew from its data: the walker's segments and joints (planar walkers), the stance foot
+# and swing contact per sample, the torque channels, the torque panels' series, and every table whose
+# content is wider than its box (clipped: it scrolls).
+PAGE_CHECK = """(() => {
+  const d = JSON.parse(document.getElementById('stridemap-data').textContent), c = d.cycle || {};
+  const clipped = Array.from(document.querySelectorAll('.tablewrap')).filter(w => w.scrollWidth > w.clientWidth + 1)
+    .map(w => w.querySelector('tr').textContent);
+  return {drawing: c.drawing || null, stance_foot: c.bodies ? c.bodies.stance_foot : [], toe: c.bodies ? c.bodies.toe : [],
+          steps: c.step || [], torques: c.torques || [], columns: c.columns || [],
+          torque_series: (window.stridemapReport || {}).torque_series || [], clipped_tables: clipped};
+})()"""
+
+
+def config_number(path, key):
+    """A model.* number of a data/ config (`key: value` under model:), standard library only."""
+    m = re.search(r"^model:\n(?:[ ].*\n)*?[ ]+%s:\s*([-+0-9.eE]+)" % re.escape(key), open(path).read(), re.M)
+    return float(m.group(1))
+
+
+def page_data_checks(page, name, src):
+    """The drawing and torque checks of each page (beyond "it drew"): the geometry the model defines."""
+    failures = []
+    dist = lambda a, b: sum((x - y) ** 2 for x, y in zip(a, b)) ** 0.5
+    if page["clipped_tables"]:
+        failures.append("tables clipped on a 1280 px page (they scroll): %s" % page["clipped_tables"])
+    if name == "rimless_wheel":
+        cfg = os.path.join(src, "data", "rimless_wheel.yaml")
+        spokes, length = int(config_number(cfg, "spokes")), config_number(cfg, "spoke_length")
+        dr = page["drawing"]
+        if not dr or len(dr["limb_parts"]) != spokes:
+            return failures + ["the wheel is not drawn with its %d spokes: %s" % (spokes, dr and dr["limb_parts"])]
+        if sorted(dr["limb_parts"]) != sorted(["stance", "swing"] + ["idle"] * (spokes - 2)):
+            failures.append("spoke parts %s: one on the ground, one next, the rest in the air" % dr["limb_parts"])
+        worst = 0.0
+        for i, limbs in enumerate(dr["limbs"]):
+            hub = dr["joints"][i][0]
+            for k, l in enumerate(limbs):
+                a, b = l[:3], l[3:]
+                worst = max(worst, abs(dist(a, b) - length), dist(a, hub))  # every spoke l long, from the hub
+                if dr["limb_parts"][k] == "stance":
+                    worst = max(worst, dist(b, page["stance_foot"][i]))  # on the stance foot
+                if dr["limb_parts"][k] == "swing":
+                    worst = max(worst, dist(b, page["toe"][i]))  # the next contact
+            # the other spokes 2 pi / N apart: neighbours' tips a chord 2 l sin(pi / N) apart
+            tips = sorted(limbs, key=lambda l: math.atan2(l[3] - l[0], l[5] - l[2]))
+            for u, v in zip(tips, tips[1:]):
+                worst = max(worst, abs(dist(u[3:], v[3:]) - 2 * length * math.sin(math.pi / spokes)))
+        if worst > 1e-9:
+            failures.append("spoke geometry off by %.3g m (length, hub, contacts, spacing)" % worst)
+        if len(set(page["steps"])) < 2 or dist(page["stance_foot"][0], page["stance_foot"][-1]) < 1e-6:
+            failures.append("no support change over the cycle (steps %s)" % sorted(set(page["steps"])))
+    if name == "controlled_pd":
+        cols = {t["column"]: t["terms"] for t in page["torques"]}
+        if cols.get("tau_user") != ["pd"]:
+            failures.append("tau_user not named by its term pd: %s" % page["torques"])
+        for c, terms in cols.items():
+            if " + ".join(terms) not in page["torque_series"]:
+                failures.append("torque of %s (%s) not plotted: %s" % (c, terms, page["torque_series"]))
+        if "total" not in page["torque_series"]:
+            failures.append("no total torque plotted")
+    return failures
+
+
+def check_page(browser, html, shots, name, src):
     failures = []
     t = browser.send("Target.createTarget", {"url": "about:blank"})
     s = browser.send("Target.attachToTarget", {"targetId": t["targetId"], "flatten": True})["sessionId"]
@@ -129,7 +198,7 @@ def check_page(browser, html, shots, name):
                        session=s)["result"].get("value")
     if not own:
         failures.append("the page's script did not finish (window.stridemapReport unset)")
-    if len(figures) < 4:
+    if len(figures) < 3:  # the animation, a phase portrait per joint (the rimless wheel has one), the multipliers
         failures.append("only %d canvases" % len(figures))
     for f in figures:
         if f["inked"] < 200:
@@ -147,6 +216,9 @@ def check_page(browser, html, shots, name):
     b = browser.send("Page.captureScreenshot", {"format": "png", "clip": clip}, session=s)["data"]
     if a == b:
         failures.append("the animation did not advance (two screenshots 0.6 s apart are identical)")
+    page = browser.send("Runtime.evaluate", {"expression": PAGE_CHECK, "returnByValue": True},
+                        session=s)["result"].get("value")
+    failures += page_data_checks(page, name, src) if page else ["the page's data could not be read"]
     full = browser.send("Page.captureScreenshot", {"format": "png", "captureBeyondViewport": True}, session=s)["data"]
     os.makedirs(shots, exist_ok=True)
     for suffix, png in (("animation_1", a), ("animation_2", b), ("page", full)):
@@ -203,6 +275,9 @@ def main():
                     "--include", tmp + "/smap", "--include", tmp + "/orbit", "--include", tmp + "/rob"],
         "compass_gait": ["report", cg, "--out", tmp + "/rcg"],
         "simplest_walker": ["report", os.path.join(data, "simplest_walker.yaml"), "--out", tmp + "/rsw"],
+        "rimless_wheel": ["report", os.path.join(data, "rimless_wheel.yaml"), "--out", tmp + "/rrw"],
+        "kneed_walker": ["report", os.path.join(data, "kneed_walker.yaml"), "--out", tmp + "/rkw"],
+        "controlled_pd": ["report", os.path.join(data, "controlled_pd.yaml"), "--out", tmp + "/rpd"],
     }
     browser = Browser(chromium, os.path.join(tmp, "profile"))
     passed = failed = 0
@@ -212,7 +287,7 @@ def main():
             run(*args)
             html = os.path.join(args[args.index("--out") + 1], "report.html")
             t0 = time.time()
-            failures, figures = check_page(browser, html, shots, name)
+            failures, figures = check_page(browser, html, shots, name, src)
             for f in failures:
                 print("FAIL %s: %s" % (name, f))
             if failures:

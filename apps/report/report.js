@@ -13,6 +13,7 @@
               sky: "#56B4E9", yellow: "#F0E442", black: "#000000", grey: "#888888" };
   const PALETTE = [C.blue, C.orange, C.green, C.red, C.purple, C.sky, C.black];
   const figures = [];  // every canvas drawn, for the page's own check (window.stridemapReport)
+  const torqueSeries = [];  // the torque panels' series names, likewise
 
   // ---------- small DOM helpers ----------
   function el(tag, attrs, ...kids) {
@@ -235,6 +236,8 @@
     canvas.width = W * dpr; canvas.height = H * dpr; canvas.style.maxWidth = W + "px"; canvas.style.aspectRatio = W + " / " + H;
     fig.append(canvas);
     const is3d = cyc.dimensions === 3;
+    // a walker with limbs off the ground besides its swing limb rolls on spokes (the rimless wheel)
+    const wheel = !!cyc.drawing && cyc.drawing.limb_parts.includes("idle");
     const play = el("button", { type: "button", id: "play", text: "pause" });
     const speed = el("select", { id: "speed" }, ...[0.1, 0.25, 0.5, 1, 2].map((x) => el("option", { value: x, text: x + "\u00d7" })));
     speed.value = "0.5";
@@ -245,7 +248,9 @@
     if (is3d) controls.append(el("label", {}, orbit, " orbit camera"));
     fig.append(controls);
     fig.append(el("div", { class: "caption", text: (is3d ? "3D, perspective; drag to turn the camera. " : "Side view. ") +
-      "Right leg blue, left leg orange; the stance foot is filled, earlier footprints stay on the ground; " +
+      (wheel ? "The " + cyc.drawing.limb_parts.length + " spokes of the wheel: the one on the ground and the next to touch down in blue and orange " +
+               "(they swap colours at each support change), those in the air grey; "
+             : "Right leg blue, left leg orange; ") + "the stance foot is filled, earlier footprints stay on the ground; " +
       "the ground is drawn at its slope (" + num(cyc.slope, 3) + " rad). " +
       (is3d ? "A red ring at the hip: the hip is locked (Eqs. 19-21). " : "") +
       "Speed 1\u00d7 is real time" + (scaled ? " for a 1 m leg (time unit sqrt(l/g))." : ".") }));
@@ -280,7 +285,12 @@
         const a = B[name][lo], b = same ? B[name][hi] : a;
         pos[name] = [0, 1, 2].map((j) => a[j] + (b[j] - a[j]) * f + off[j]);
       }
-      return { pos, i: lo, side: cyc.side[lo], locked: cyc.locked[lo], step: stepOf(lo) + k * (stepOf(t.length - 1) + 1) };
+      // the drawing's segments and joints (planar walkers, from the model's description), interpolated alike
+      const mix = (a, b) => a.map((v, j) => (j % 3 === 0 ? v + off[0] : j % 3 === 1 ? v + off[1] : v) + ((same ? b[j] : v) - v) * f);
+      const Dr = cyc.drawing;
+      const limbs = Dr ? Dr.limbs[lo].map((a, n) => ({ seg: mix(a, Dr.limbs[hi][n]), part: Dr.limb_parts[n] })) : [];
+      const joints = Dr ? Dr.joints[lo].map((a, n) => mix(a, Dr.joints[hi][n])) : [];
+      return { pos, limbs, joints, i: lo, side: cyc.side[lo], locked: cyc.locked[lo], step: stepOf(lo) + k * (stepOf(t.length - 1) + 1) };
     }
     // footprints: the stance foot of every step so far
     const stepStarts = [];
@@ -296,10 +306,19 @@
       return out;
     }
     const legColor = (side) => (side > 0 ? C.blue : C.orange);
+    // side view: 260 px per m (or l), less for a walker taller than about 1.2 (the rimless wheel's top
+    // spoke reaches twice its length), so that it stays in the frame
+    let tallest = 0;
+    for (let i = 0; i < t.length; ++i) {
+      const h = (p) => p[2] - B.stance_foot[i][2];
+      tallest = Math.max(tallest, h(B.hip[i]));
+      if (cyc.drawing) for (const l of cyc.drawing.limbs[i]) tallest = Math.max(tallest, h(l.slice(0, 3)), h(l.slice(3)));
+    }
+    const sideScale = Math.min(260, (0.72 * H) / Math.max(tallest, 1e-9));
     function draw(time) {
       const s = at(time);
       const hipW = world(s.pos.hip);
-      const scale = is3d ? 300 : 260;
+      const scale = is3d ? 300 : sideScale;
       ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
       let proj;
       if (is3d) {
@@ -345,13 +364,22 @@
       const dot = (p, color, r) => { const a = proj(p); ctx.fillStyle = color; ctx.beginPath(); ctx.arc(a[0], a[1], r, 0, 2 * Math.PI); ctx.fill(); };
       // draw the far leg first (depth order for the 3D view is good enough leg by leg)
       const stanceC = legColor(stanceSide), swingC = legColor(-stanceSide);
-      line(s.pos.swing_hip, s.pos.toe, swingC, 6);
-      if (is3d) line(s.pos.hip, s.pos.swing_hip, "#555", 7);
-      line(s.pos.stance_foot, s.pos.hip, stanceC, 6);
-      dot(s.pos.stance_foot, stanceC, 6);
-      dot(s.pos.toe, swingC, 4);
-      dot(s.pos.hip, "#333", is3d ? 5 : 9);
-      if (is3d) dot(s.pos.swing_hip, "#333", 5);
+      if (cyc.drawing) {  // the model's own segments: idle ones (spokes in the air) first, the stance limb on top
+        const order = { idle: 0, swing: 1, stance: 2 }, colour = { idle: "#9a9a9a", swing: swingC, stance: stanceC };
+        for (const l of [...s.limbs].sort((a, b) => order[a.part] - order[b.part]))
+          line(l.seg.slice(0, 3), l.seg.slice(3), colour[l.part], l.part === "idle" ? 4 : 6);
+        dot(s.pos.stance_foot, stanceC, 6);
+        dot(s.pos.toe, swingC, 4);
+        s.joints.forEach((p, n) => dot(p, "#333", n === 0 ? 9 : 5));
+      } else {
+        line(s.pos.swing_hip, s.pos.toe, swingC, 6);
+        if (is3d) line(s.pos.hip, s.pos.swing_hip, "#555", 7);
+        line(s.pos.stance_foot, s.pos.hip, stanceC, 6);
+        dot(s.pos.stance_foot, stanceC, 6);
+        dot(s.pos.toe, swingC, 4);
+        dot(s.pos.hip, "#333", is3d ? 5 : 9);
+        if (is3d) dot(s.pos.swing_hip, "#333", 5);
+      }
       if (s.locked) {
         const a = proj(s.pos.swing_hip); ctx.strokeStyle = C.red; ctx.lineWidth = 3;
         ctx.beginPath(); ctx.arc(a[0], a[1], 11, 0, 2 * Math.PI); ctx.stroke();
@@ -364,7 +392,8 @@
         ctx.beginPath(); ctx.arc(a[0], a[1], 16, 0, 2 * Math.PI); ctx.stroke();
       }
       ctx.fillStyle = "#222"; ctx.font = "14px system-ui, sans-serif"; ctx.textAlign = "left"; ctx.textBaseline = "top";
-      ctx.fillText((stanceSide > 0 ? "right" : "left") + " leg support" + (s.locked ? ", hip locked" : ""), 12, 10);
+      ctx.fillText((wheel ? (stanceSide > 0 ? "blue" : "orange") + " spoke on the ground" : (stanceSide > 0 ? "right" : "left") + " leg support") +
+        (s.locked ? (is3d ? ", hip locked" : ", knee locked") : ""), 12, 10);
       ctx.fillText("t = " + (time - Math.floor(time / T) * T).toFixed(3) + " " + timeUnit + " of " + T.toFixed(3) + " (one stride)", 12, 28);
       clock.textContent = "step " + (s.step + 1);
     }
@@ -429,10 +458,14 @@
       c2.append(table(["coordinate", "re", "im"], R.dominant_eigenvector.map((e) => [e.coordinate, fix(e.re, 5), fix(e.im, 5)])));
     }
     const ctl = R.gait.control;
+    const termsOf = (column) => {  // "tau_user (pd)": a recorded torque and the control.terms summed in it
+      const c = ((cyc && cyc.torques) || []).find((x) => x.column === column);
+      return column === "tau" ? "tau (total)" : c ? column + " (" + c.terms.join(" + ") + ")" : column;
+    };
     if (ctl && ctl.tau && ctl.tau.peak_torque > 0) {
       s.append(el("h3", { text: "Control terms over the cycle" }));
       s.append(table(["term", "mean power [W]", "mean |power| [W]", "peak torque [N m]", "peak per joint (roll, ankle pitch, hip) [N m]"],
-        Object.entries(ctl).map(([k, x]) => [k, num(x.mean_power), num(x.mean_absolute_power), num(x.peak_torque),
+        Object.entries(ctl).map(([k, x]) => [termsOf(k), num(x.mean_power), num(x.mean_absolute_power), num(x.peak_torque),
           x.peak_torque_per_joint.map((y) => num(y, 4)).join(", ")])));
     }
   }
@@ -461,17 +494,22 @@
       " step" + (R.steps_per_map > 1 ? "s" : "") + "), in the style of the paper's Fig. 6a: the solid curves are the continuous phases " +
       "(in the new stance leg's coordinates after each impact), the dashed segments the heel-strike jumps; the red dot is the fixed point." }));
     // torques over one stride, per joint, per control term
-    if (ci("tau1") >= 0) {
+    // every recorded torque channel that carries a term of the controller, named by its terms
+    const channels = (cyc.torques || []).filter((c) => ci(c.column + "1") >= 0);
+    if (ci("tau1") >= 0 && channels.length) {
       const tg = el("div", { class: "grid3" }); s.append(tg);
-      const joints = ["ankle roll (q1)", "ankle pitch (q2)", "hip (q3)"];
-      const terms = ["tau_dcp", "tau_g", "tau_ef", "tau_lock", "tau_roll", "tau"];
-      for (let j = 1; j <= 3; ++j)
+      const joints = R.model === "biped3d" ? ["ankle roll (q1)", "ankle pitch (q2)", "hip (q3)"] : names.slice(0, nq);
+      torqueSeries.push("total", ...channels.map((c) => c.terms.join(" + ")));
+      for (let j = 1; j <= nq; ++j)
         Plot(tg, { id: "torque_" + j, width: 380, height: 330, title: "torque at the " + joints[j - 1],
-          xlabel: "time [s]", ylabel: "torque [N m]", xname: "t", yname: "torque",
-          series: terms.map((n, k) => ({ x: t, y: rows.map((r) => r[ci(n + j)]), breaks, color: n === "tau" ? C.black : PALETTE[k],
-            width: n === "tau" ? 2.4 : 1.4, dash: n === "tau_lock", label: n === "tau" ? "total" : n })) });
-      s.append(el("div", { class: "caption", text: "Torques over one map (" + num(R.gait.map_time, 4) + " s) by control term " +
-        "(decoupling, gravity compensation, energy feedback, hip lock, roll law) and their total." }));
+          xlabel: "time [" + timeUnit + "]", ylabel: "torque [N m]", xname: "t", yname: "torque",
+          // the total first, under the terms: a term that is the whole torque (the PD on the roll) stays visible
+          series: [{ x: t, y: rows.map((r) => r[ci("tau" + j)]), breaks, color: C.black, width: 3, label: "total" }]
+            .concat(channels.map((c, k) => ({ x: t, y: rows.map((r) => r[ci(c.column + j)]), breaks, color: PALETTE[k % (PALETTE.length - 1)],
+              width: 1.6, dash: c.column === "tau_lock", label: c.terms.join(" + "),
+              info: (i) => c.terms.join(" + ") + " (" + c.column + j + ")\nt = " + num(t[i]) + "\ntorque = " + num(rows[i][ci(c.column + j)]) + " N m" }))) });
+      s.append(el("div", { class: "caption", text: "Torques over one map (" + num(R.gait.map_time, 4) + " " + timeUnit + ") by control term, " +
+        "named as in control.terms (" + channels.map((c) => c.terms.join(" + ") + ": " + c.column).join(", ") + "), and their total." }));
     } else {
       s.append(el("p", { class: "sub", text: "No torques: the " + R.model + " is passive." }));
     }
@@ -623,5 +661,5 @@
   }
 
   // The page's own account of what it drew (the browser test reads it).
-  window.stridemapReport = { figures: figures.map((c) => c.id || "figure") };
+  window.stridemapReport = { figures: figures.map((c) => c.id || "figure"), torque_series: torqueSeries };
 })();

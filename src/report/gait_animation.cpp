@@ -1,11 +1,17 @@
 // The walker's bodies over one stride of a limit cycle (see the header). Kinematics from the models'
-// own forward kinematics (Biped3d::points, CompassGait::points); the simplest walker's is Garcia's
-// geometry, the one its toe_height and toe_forward use.
+// own forward kinematics: Biped3d::points for the 3D biped; for the planar walkers their
+// descriptions' drawing() and swing_contact() (model/walker_description.hpp), so that a walker is
+// drawn as it defines itself (the rimless wheel with all its spokes, the kneed walker with its knee).
 #include "stridemap/report/gait_animation.hpp"
 
 #include <cmath>
+#include <type_traits>
+#include <utility>
 #include <variant>
+#include <vector>
 
+#include "stridemap/control/controller.hpp"
+#include "stridemap/model/walker_description.hpp"
 #include "stridemap/scenario/runtime_models.hpp"
 #include "stridemap/scenario/scenario.hpp"
 
@@ -15,32 +21,75 @@ using nlohmann::json;
 
 namespace {
 
-// Bodies relative to the stance foot, in the ground frame (x, y, z).
+// Bodies relative to the stance foot, in the ground frame (x, y, z), and the walker's drawing: its
+// segments by part and its joints (the planar walkers' descriptions' drawing(); biped3d is drawn by
+// the page from its bodies).
 struct Bodies {
   Eigen::Vector3d hip, pelvis, swing_hip, toe;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> limbs;
+  std::vector<LimbPart> parts;
+  std::vector<Eigen::Vector3d> joints;
 };
 
-Bodies bodies_of(const AnySystem& system, const Eigen::VectorXd& q, int side) {
-  Bodies b;
-  if (const auto* s = std::get_if<Biped3dSystem>(&system)) {
-    const Biped3dPoints<double> p = s->model().points<double>(q.head<3>(), side);
-    b = {p.hip, p.pelvis, p.swing_hip, p.toe};
-  } else if (const auto* s = std::get_if<CompassGaitSystem>(&system)) {
-    Eigen::Vector2d stance, hip, swing, toe;
-    s->model().points<double>(q.head<2>(), stance, hip, swing, toe);
-    b.hip = {hip[0], 0.0, hip[1]};
-    b.toe = {toe[0], 0.0, toe[1]};
-  } else {
-    // theta: stance leg from the slope normal (positive: hip behind the foot), phi: between the legs
-    const double th = q[0], ph = q[1];
-    b.hip = {-std::sin(th), 0.0, std::cos(th)};
-    b.toe = b.hip + Eigen::Vector3d(std::sin(th - ph), 0.0, -std::cos(th - ph));
+// The sink of a description's drawing (model/walker_description.hpp); planar positions (x, z).
+struct DrawingSink {
+  Bodies& b;
+  static Eigen::Vector3d ground(const Eigen::Vector2d& p) { return {p[0], 0.0, p[1]}; }
+  void limb(const Eigen::Vector2d& from, const Eigen::Vector2d& to, LimbPart part) {
+    b.limbs.emplace_back(ground(from), ground(to));
+    b.parts.push_back(part);
   }
-  if (!std::holds_alternative<Biped3dSystem>(system)) b.pelvis = b.swing_hip = b.hip;
+  void joint(const Eigen::Vector2d& p) { b.joints.push_back(ground(p)); }
+};
+
+Bodies bodies_of(const AnySystem& system, const Config& config, const Eigen::VectorXd& q, int side) {
+  Bodies b;
+  std::visit(
+      [&](const auto& s) {
+        using System = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<System, Biped3dSystem>) {
+          const Biped3dPoints<double> p = s.model().template points<double>(q.head<3>(), side);
+          b.hip = p.hip, b.pelvis = p.pelvis, b.swing_hip = p.swing_hip, b.toe = p.toe;
+        } else {
+          using D = typename System::Description;
+          static_assert(D::dim == 2, "a spatial description needs a 3D drawing sink");
+          const D description(config);
+          const Eigen::Matrix<double, D::nq, 1> qd = q.head<D::nq>();
+          DrawingSink sink{b};
+          DescriptionTraits<D>::draw(description, qd, side, sink);
+          b.toe = DrawingSink::ground(description.template swing_contact<double>(qd, side));
+          b.hip = b.pelvis = b.swing_hip = b.joints.empty() ? Eigen::Vector3d::Zero() : b.joints.front();
+        }
+      },
+      system);
   return b;
 }
 
+// The recorded torque channels that carry a term of the system's controller, each named by its terms.
+json torque_channels(const AnySystem& system) {
+  json out = json::array();
+  std::visit(
+      [&](const auto& s) {
+        using System = std::decay_t<decltype(s)>;
+        if constexpr (System::has_controller) {
+          const auto names = acting_terms_by_channel(s.control());
+          for (int channel = 0; channel < kTorqueChannels; ++channel)
+            if (!names[channel].empty())
+              out.push_back({{"column", torque_channel_prefix(channel)}, {"terms", names[channel]}});
+        }
+      },
+      system);
+  return out;
+}
+
+const char* part_name(LimbPart p) {
+  return p == LimbPart::stance ? "stance" : p == LimbPart::swing ? "swing" : "idle";
+}
+
 json xyz(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
+json segment(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return json::array({a[0], a[1], a[2], b[0], b[1], b[2]});
+}
 
 }  // namespace
 
@@ -75,9 +124,10 @@ json gait_animation(ReturnMap& map, const Eigen::VectorXd& x, int samples) {
   const bool add_mirror = steps % 2 == 1;
   const Eigen::MatrixXd mirror = map.mirror_matrix();
 
+  json limb_parts = json::array();  // the same segments in every sample
   json t = json::array(), side = json::array(), locked = json::array(), step = json::array();
   json foot = json::array(), hip = json::array(), pelvis = json::array(), swing_hip = json::array(),
-       toe = json::array();
+       toe = json::array(), limbs = json::array(), joints = json::array();
   // The recorder samples every event, the heel strike included (before the impact): the last sample of
   // a step has the swing toe on the ground, where the next step's stance foot is.
   Eigen::Vector3d stance_foot = Eigen::Vector3d::Zero(), last_toe = Eigen::Vector3d::Zero();
@@ -94,7 +144,7 @@ json gait_animation(ReturnMap& map, const Eigen::VectorXd& x, int samples) {
       Eigen::VectorXd s = Eigen::Map<const Eigen::VectorXd>(r.data() + first_q, n);
       int sd = int(r[4]);
       if (copy == 1) s = mirror * s, sd = -sd;
-      const Bodies b = bodies_of(sc.system, s.head(nq), sd);
+      const Bodies b = bodies_of(sc.system, map.config(), s.head(nq), sd);
       t.push_back(r[0] - rows.front()[0] + copy * ev.time);
       side.push_back(sd);
       locked.push_back(int(r[3]));
@@ -104,6 +154,13 @@ json gait_animation(ReturnMap& map, const Eigen::VectorXd& x, int samples) {
       pelvis.push_back(xyz(stance_foot + b.pelvis));
       swing_hip.push_back(xyz(stance_foot + b.swing_hip));
       toe.push_back(xyz(stance_foot + b.toe));
+      json ls = json::array(), js = json::array();
+      for (const auto& [from, to] : b.limbs) ls.push_back(segment(stance_foot + from, stance_foot + to));
+      for (const Eigen::Vector3d& p : b.joints) js.push_back(xyz(stance_foot + p));
+      limbs.push_back(ls);
+      joints.push_back(js);
+      if (limb_parts.empty())
+        for (LimbPart p : b.parts) limb_parts.push_back(part_name(p));
       last_toe = b.toe;
       last_step = k;
     }
@@ -118,6 +175,8 @@ json gait_animation(ReturnMap& map, const Eigen::VectorXd& x, int samples) {
   j["step"] = step;
   j["bodies"] = {{"stance_foot", foot}, {"hip", hip}, {"swing_hip", swing_hip}, {"toe", toe}};
   if (is3d) j["bodies"]["pelvis"] = pelvis;
+  if (!is3d) j["drawing"] = {{"limbs", limbs}, {"limb_parts", limb_parts}, {"joints", joints}};
+  j["torques"] = torque_channels(sc.system);
   j["columns"] = cols;  // the samples of the map itself (phase portraits, torques)
   j["rows"] = rows;
   return j;

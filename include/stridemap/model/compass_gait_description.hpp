@@ -64,6 +64,13 @@ struct CompassGaitDescription {
     return p.leg_length() * Eigen::Matrix<T, 2, 1>(sin(q[0]), cos(q[0]));
   }
   static void rotate_frame(Eigen::Vector2d& q, double angle) { q[0] -= angle; }
+  template <class B>
+  void drawing(const Eigen::Vector2d& q, int side, B& b) const {
+    const Eigen::Vector2d hip = push_point<double>(q, side);
+    b.limb(Eigen::Vector2d::Zero(), hip, LimbPart::stance);
+    b.limb(hip, swing_contact<double>(q, side), LimbPart::swing);
+    b.joint(hip);
+  }
 };
 
 }  // namespace stridemap

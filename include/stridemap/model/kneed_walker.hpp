@@ -89,6 +89,15 @@ struct KneedWalkerDescription {
   Eigen::Matrix<T, 2, 1> push_point(const Eigen::Matrix<T, 3, 1>& q, int) const {
     return leg() * dir(q[0]);  // the hip
   }
+  template <class B>
+  void drawing(const Eigen::Vector3d& q, int side, B& b) const {
+    const Eigen::Vector2d hip = leg() * dir(q[0]), knee = hip - thigh() * dir(q[1]);
+    b.limb(Eigen::Vector2d::Zero(), hip, LimbPart::stance);  // the stance knee is locked: one segment
+    b.limb(hip, knee, LimbPart::swing);
+    b.limb(knee, swing_contact<double>(q, side), LimbPart::swing);
+    b.joint(hip);
+    b.joint(knee);
+  }
   static void rotate_frame(Eigen::Vector3d& q, double angle) {
     q[0] -= angle;  // absolute angles turn with the ground; the knee's is relative
     q[1] -= angle;

@@ -75,6 +75,18 @@ struct RimlessWheelDescription {
     return l * Eigen::Matrix<T, 2, 1>(sin(q[0]), cos(q[0]));
   }
   static void rotate_frame(Eigen::Matrix<double, 1, 1>& q, double angle) { q[0] -= angle; }
+  // All N spokes from the hub: spoke k at 2 alpha k ahead of the stance spoke (k = 0 on the ground,
+  // k = 1 the next to touch down, at swing_contact).
+  template <class B>
+  void drawing(const Eigen::Matrix<double, 1, 1>& q, int, B& b) const {
+    const Eigen::Vector2d hub = l * Eigen::Vector2d(std::sin(q[0]), std::cos(q[0]));
+    for (int k = 0; k < spokes; ++k) {
+      const double down = 2.0 * alpha() * k - q[0];  // the spoke's angle from the hub's downward normal
+      const LimbPart part = k == 0 ? LimbPart::stance : k == 1 ? LimbPart::swing : LimbPart::idle;
+      b.limb(hub, Eigen::Vector2d(hub + l * Eigen::Vector2d(std::sin(down), -std::cos(down))), part);
+    }
+    b.joint(hub);
+  }
 };
 
 }  // namespace stridemap

@@ -58,6 +58,13 @@ struct SimplestWalkerDescription {
     return -q[1];
   }
   static void rotate_frame(Eigen::Vector2d& q, double angle) { q[0] += angle; }
+  template <class B>
+  void drawing(const Eigen::Vector2d& q, int side, B& b) const {
+    const Eigen::Vector2d hip(-std::sin(q[0]), std::cos(q[0]));
+    b.limb(Eigen::Vector2d::Zero(), hip, LimbPart::stance);
+    b.limb(hip, swing_contact<double>(q, side), LimbPart::swing);
+    b.joint(hip);
+  }
 };
 
 }  // namespace stridemap

@@ -46,6 +46,12 @@
 //                                      (default: none, the model has no push model)
 //   static void rotate_frame(Eigen::Matrix<double, nq, 1>& q, double angle);  the same configuration
 //                                      on ground turned by `angle` (slope changes; default: none)
+//   template <class B> void drawing(const Eigen::Matrix<double, nq, 1>& q, int side, B& b) const;
+//                                      how `stridemap report` draws it: b.limb(from, to, part) for
+//                                      each segment (leg, thigh, shank, spoke; positions as in
+//                                      bodies, part LimbPart::stance / swing / idle) and b.joint(p)
+//                                      for each joint (hip, knee, hub; the first is the one the view
+//                                      follows). Default: each body of bodies() a joint, no limbs.
 //   static constexpr bool dimensionless = true;  time in sqrt(l/g), lengths in leg lengths
 //   Eigen::Matrix<double, 3, k> momentum_axes(q_plus) const;  spatial: the axes about which the impact
 //                                      conserves the angular momentum about the new contact (the
@@ -73,6 +79,10 @@
 #include "stridemap/config/keys.hpp"
 
 namespace stridemap {
+
+// A drawn segment's part in the gait (report/gait_animation.cpp colours them): the one carrying the
+// walker, the one that touches down next, any other (the rimless wheel's spokes in the air).
+enum class LimbPart { stance, swing, idle };
 
 struct Coordinate {
   std::string name;       // e.g. "theta"
@@ -108,6 +118,27 @@ struct has_push_point<
     : std::true_type {};
 
 template <class D, class = void>
+struct has_drawing : std::false_type {};
+template <class D>
+struct has_drawing<D, std::void_t<decltype(std::declval<const D&>().drawing(std::declval<const QVec<D>&>(), 1,
+                                                                             std::declval<int&>()))>>
+    : std::true_type {};
+
+// A body sink (bodies()) that marks every body as a joint of the drawing: the default drawing.
+template <class B>
+struct BodiesAsJoints {
+  B& b;
+  template <class V>
+  void point(double, const V& r, int = 0) {
+    b.joint(r);
+  }
+  template <class V>
+  void rigid(double, double, const V& r, double, int = 0) {
+    b.joint(r);
+  }
+};
+
+template <class D, class = void>
 struct is_dimensionless : std::false_type {};
 template <class D>
 struct is_dimensionless<D, std::void_t<decltype(D::dimensionless)>> : std::bool_constant<D::dimensionless> {};
@@ -141,6 +172,16 @@ struct DescriptionTraits {
       return D::side_after(side);
     } else {
       return side;
+    }
+  }
+  // The description's drawing of configuration q (see drawing above), into b.
+  template <class B>
+  static void draw(const D& d, const Eigen::Matrix<double, D::nq, 1>& q, int side, B& b) {
+    if constexpr (description_detail::has_drawing<D>::value) {
+      d.drawing(q, side, b);
+    } else {
+      description_detail::BodiesAsJoints<B> sink{b};
+      d.template bodies<double>(q, side, sink);
     }
   }
   static Eigen::Matrix<double, D::nq, 1> mirror_signs() {

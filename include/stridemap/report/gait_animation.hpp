@@ -18,6 +18,10 @@ namespace stridemap {
 // duration, stride (x, y displacement of the stance foot per stride), and per sample t, side, locked,
 // step and the bodies' positions (stance_foot, hip, swing_hip, toe; biped3d also pelvis); columns and
 // rows: the map's own samples (ReturnMap::trajectory: time, mode, state, channels such as torques).
+// Planar walkers also: drawing {limbs (per sample, each segment [x0, y0, z0, x1, y1, z1]), limb_parts
+// (each segment's part: stance, swing, idle), joints (per sample)}, from the description's drawing().
+// torques: the recorded torque channels that carry a term of the controller, [{column (the prefix of
+// its columns <column>1 .. <column>nq), terms (the control.terms names summed in it)}].
 nlohmann::json gait_animation(ReturnMap& map, const Eigen::VectorXd& x, int samples = 240);
 
 }  // namespace stridemap
