@@ -30,6 +30,17 @@ BIFURCATION = {
     "event_sequence_change": dict(color=OKABE_ITO["grey"], marker="v", label="event sequence change"),
 }
 
+# the codimension-two points (Codim2Point::type, continuation/bifurcation_curve.hpp), marked and named
+# alike in every figure: marker, short name (beside a curve), full name (a legend)
+CODIM2 = {
+    "resonance_1_1": ("s", "1:1", "1:1 resonance"), "resonance_1_2": ("D", "1:2", "1:2 resonance"),
+    "resonance_1_3": ("^", "1:3", "1:3 resonance"), "resonance_1_4": ("v", "1:4", "1:4 resonance"),
+    "fold_flip": ("P", "fold-flip", "fold-flip"), "fold_neimark_sacker": ("X", "fold-NS", "fold-Neimark-Sacker"),
+    "flip_neimark_sacker": ("X", "flip-NS", "flip-Neimark-Sacker"),
+    "double_neimark_sacker": ("*", "double NS", "double Neimark-Sacker"), "cusp": ("o", "cusp", "cusp"),
+    "generalised_flip": ("o", "GPD", "generalised flip"), "chenciner": ("o", "Chenciner", "Chenciner"),
+}
+
 plt.rcParams.update({"axes.prop_cycle": matplotlib.cycler(color=CYCLE), "font.size": 10, "axes.titlesize": 10,
                      "legend.fontsize": 8, "savefig.dpi": 150})
 

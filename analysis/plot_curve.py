@@ -17,14 +17,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from figstyle import CODIM2  # noqa: E402  (marker, short name, full name of each codimension-two point)
+
 COLOR = {"fold": "tab:green", "period_doubling": "red", "neimark_sacker": "purple"}
 NAME = {"fold": "fold", "period_doubling": "period doubling", "neimark_sacker": "Neimark-Sacker"}
-CODIM2 = {  # marker, label
-    "resonance_1_1": ("s", "1:1"), "resonance_1_2": ("D", "1:2"), "resonance_1_3": ("^", "1:3"),
-    "resonance_1_4": ("v", "1:4"), "fold_flip": ("P", "fold-flip"), "fold_neimark_sacker": ("X", "fold-NS"),
-    "flip_neimark_sacker": ("X", "flip-NS"), "double_neimark_sacker": ("*", "double NS"),
-    "cusp": ("o", "cusp"), "generalised_flip": ("o", "GPD"), "chenciner": ("o", "Chenciner"),
-}
 
 
 def label(key, units):
@@ -99,7 +95,7 @@ def main(argv):
         ys = [p["p"][iy] for p in c["points"]] or [0.0]
         span = (max(xs) - min(xs) or 1.0, max(ys) - min(ys) or 1.0)
         for q in c.get("codim2", []):
-            marker, name = CODIM2.get(q["type"], ("o", q["type"]))
+            marker, name, _ = CODIM2.get(q["type"], ("o", q["type"], q["type"]))
             if "note" in q:
                 name += "?"
             x, y = q["p"][ix], q["p"][iy]

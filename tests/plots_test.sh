@@ -18,6 +18,20 @@ run "$bin" continue "$src/data/compass_gait.yaml" --param ground.slope --to 0.08
 run "$bin" orbit-diagram "$src/data/compass_gait.yaml" --param ground.slope --from 0.07 --to 0.09 --n 9 --out "$tmp/orbit" --plot
 run "$bin" stability-map "$src/data/compass_gait.yaml" --x ground.slope:0.03:0.09:4 --y model.hip_mass:5:15:3 \
   --out "$tmp/smap" --plot --boundaries
+# the map's figure marks and names the codimension-two points of boundaries.json: the compass gait's flip
+# curve meets none over this window, so two are placed on its traced curve in a copy (the figure's test,
+# not a result): a certain 1:2 resonance and an uncertain Chenciner point
+cp -r "$tmp/smap" "$tmp/smapc2"
+$py - "$tmp/smapc2/boundaries.json" <<'PY' || bad "placing codimension-two points in a copy of boundaries.json"
+import json, sys
+b = json.load(open(sys.argv[1]))
+c = next(c for c in b["curves"] if c["method"] == "continued")
+t = c["trace"]
+c["codim2"] = [dict(type="resonance_1_2", x=t[len(t) // 3]["x"], y=t[len(t) // 3]["y"], note=""),
+               dict(type="chenciner", x=t[2 * len(t) // 3]["x"], y=t[2 * len(t) // 3]["y"], note="d's sign within its accuracy")]
+json.dump(b, open(sys.argv[1], "w"))
+PY
+run $py "$src/analysis/plot_stability_map.py" "$tmp/smapc2"
 # --plot of analyze (multipliers, the cycle's phase portraits, torques, energy); --json stays one document
 "$bin" analyze "$src/data/controlled_spline.yaml" --out "$tmp/an" --plot --json > "$tmp/an.json" 2>/dev/null \
   && $py -c 'import json,sys; json.load(open(sys.argv[1]))' "$tmp/an.json" && ok || bad "analyze --plot --json"
@@ -49,7 +63,7 @@ run "$bin" curve "$src/data/compass_gait.yaml" --bifurcation period_doubling --p
 [ -s "$tmp/curve/curve.png" ] && [ -s "$tmp/curve/curve.svg" ] && ok || bad "curve --plot: curve.png/.svg"
 
 figs="sim/trajectory_phase sim/trajectory_torques sim/trajectory_energy anc/report_multipliers cont/branch
-      cont/multipliers orbit/orbit_diagram smap/stability_map an/report_multipliers an/trajectory_phase
+      cont/multipliers orbit/orbit_diagram smap/stability_map smapc2/stability_map an/report_multipliers an/trajectory_phase
       an/trajectory_torques an/trajectory_energy simp/trajectory_phase simp/trajectory_energy rob/push_limit
       rob/survival rob/recovery rob/gsn rob/push_map an/paper_fig4 an/paper_fig6 p2/paper_fig2"
 for f in $figs; do
@@ -94,8 +108,28 @@ check(any("unstable" in t for t in L["cont/branch"]["axes"][0]["legend"]), "bran
 check(labels("smap/stability_map", "xlabel")[0] == "ground.slope [rad]" and
       labels("smap/stability_map", "ylabel")[0] == "model.hip_mass [kg]", "stability map: keys with units")
 leg = L["smap/stability_map"]["axes"][0]["legend"]
-check("S  stable cycle" in leg and "u  unstable cycle" in leg and "period doubling curve" in leg,
+check("S  stable cycle" in leg and "u  unstable cycle" in leg and "period doubling curve (continued in both keys)" in leg,
       f"stability map: the terminal's symbols and the curves in the legend: {leg}")
+# the curves drawn as boundaries.json has them: a continued curve along its whole trace (the points of
+# boundaries_trace.csv), its codimension-two points marked and named
+for f in ("smap", "smapc2"):
+    b = json.load(open(f"{d}/{f}/boundaries.json"))
+    drawn = L[f"{f}/stability_map"]
+    trace_rows = [r for r in csv.reader(l for l in open(f"{d}/{f}/boundaries_trace.csv") if not l.startswith("#"))][1:]
+    check([(c["type"], c["method"]) for c in drawn["curves"]] == [(c["type"], c["method"]) for c in b["curves"]],
+          f"{f}: curves drawn {drawn['curves']}")
+    for c, k in zip(b["curves"], drawn["curves"]):
+        n = len(c["trace"]) if c["method"] == "continued" else len(c["points"])
+        check(k["points"] == n and n > 1, f"{f}: curve {c['id']} drawn with {k['points']} of its {n} points")
+    check(any(c["method"] == "continued" for c in b["curves"]), f"{f}: the flip curve is continued in both keys")
+    check(sum(len(c["trace"]) for c in b["curves"]) == len(trace_rows), f"{f}: trace and boundaries_trace.csv")
+    want = [(q["type"], q["x"], q["y"], bool(q["note"])) for c in b["curves"] for q in c["codim2"]]
+    check([(q["type"], q["x"], q["y"], q["uncertain"]) for q in drawn["codim2"]] == want,
+          f"{f}: codimension-two points drawn {drawn['codim2']}, boundaries.json has {want}")
+c2 = L["smapc2/stability_map"]
+check([q["name"] for q in c2["codim2"]] == ["1:2 resonance", "Chenciner"], f"codim2 names: {c2['codim2']}")
+check({"1:2 resonance (codimension two)", "Chenciner (codimension two), uncertain: ?"} <= set(c2["axes"][0]["legend"]),
+      f"codimension-two points in the legend: {c2['axes'][0]['legend']}")
 check(has("orbit/orbit_diagram", "ground.slope [rad]") and has("orbit/orbit_diagram", "step time [s]"), "orbit: units")
 check(has("rob/push_map", "push magnitude [N s]") and has("rob/push_map", "steps walked [steps]", ("colorbar",)),
       "push map: units")
