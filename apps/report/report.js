@@ -586,6 +586,9 @@
       s.append(table(["bifurcation", par, "accuracy"], bifs.map((b) => [b.type, num(b.p, 12), sci(b.accuracy)])));
     } else if (inc.kind === "stability-map") {
       const m = f["stability_map.json"], cells = m.cells;
+      // the axes' units: stability_map.csv's header names its first two columns "KEY [unit]"
+      const head = inc.csv["stability_map.csv"] ? inc.csv["stability_map.csv"].split("\n").find((l) => l && !l.startsWith("#")).split(",") : [];
+      const axisLabel = (key, k) => (head[k] && head[k].startsWith(key + " [") ? head[k] : key);
       const xs = [...new Set(cells.map((c) => c.x))].sort((a, b) => a - b), ys = [...new Set(cells.map((c) => c.y))].sort((a, b) => a - b);
       const dx = xs.length > 1 ? xs[1] - xs[0] : 1, dy = ys.length > 1 ? ys[1] - ys[0] : 1;
       const viridis = ["#440154", "#3b528b", "#21918c", "#5ec962", "#fde725"];
@@ -600,19 +603,42 @@
       const series = Object.entries(groups).map(([o, g]) => ({ x: g.map((c) => c.x), y: g.map((c) => c.y), line: false,
         marker: (sym[o] || ["square", C.grey])[0], color: (sym[o] || ["square", C.grey])[1], label: o + (o === "stable" ? " (S)" : o === "unstable" ? " (u)" : ""),
         info: (i) => o + "\n" + m.x + " = " + num(g[i].x) + "\n" + m.y + " = " + num(g[i].y) + "\nspectral radius = " + (g[i].spectral_radius === null ? "-" : num(g[i].spectral_radius)) + (g[i].detail ? "\n" + g[i].detail : "") }));
+      const codim2 = [];  // named on the map (over the data, beside each point)
       if (f["boundaries.json"])
         for (const cv of f["boundaries.json"].curves) {
-          const pts = cv.points.filter((p) => p.located);
-          series.push({ x: pts.map((p) => p.x), y: pts.map((p) => p.y), color: C.purple, width: 2.5, label: cv.type.replace("_", " ") + " curve",
-            info: (i) => cv.type + "\n" + m.x + " = " + num(pts[i].x, 10) + "\n" + m.y + " = " + num(pts[i].y) });
+          // a curve continued in both keys along its trace, else through its located row points
+          const continued = cv.method === "continued" && cv.trace && cv.trace.length > 1;
+          const pts = continued ? cv.trace : cv.points.filter((p) => p.located);
+          const name = cv.type.replace(/_/g, " ");
+          series.push({ x: pts.map((p) => p.x), y: pts.map((p) => p.y), color: C.purple, width: 2.5,
+            label: name + " curve (" + (continued ? "continued" : "row points linked") + ")",
+            info: (i) => cv.type + "\n" + m.x + " = " + num(pts[i].x, 10) + "\n" + m.y + " = " + num(pts[i].y) +
+              (pts[i].normal_form && pts[i].normal_form.criticality ? "\n" + pts[i].normal_form.criticality : "") });
+          const c2 = cv.codim2 || [];
+          codim2.push(...c2);
+          if (c2.length)
+            series.push({ x: c2.map((q) => q.x), y: c2.map((q) => q.y), line: false, marker: "diamond", size: 5, color: C.orange,
+              label: "codimension-two points on the " + name + " curve",
+              info: (i) => c2[i].type.replace(/_/g, " ") + (c2[i].note ? " (uncertain: " + c2[i].note + ")" : "") +
+                "\n" + m.x + " = " + num(c2[i].x, 10) + "\n" + m.y + " = " + num(c2[i].y, 10) });
         }
       Plot(s, { id: "stability_map_" + figures.length, width: 700, height: 480, title: "stability map (colour: spectral radius, 0 to 2)",
-        xlabel: m.x, ylabel: m.y, xname: m.x, yname: m.y, series,
+        xlabel: axisLabel(m.x, 0), ylabel: axisLabel(m.y, 1), xname: m.x, yname: m.y, series,
         range: { x0: xs[0] - dx / 2, x1: xs[xs.length - 1] + dx / 2, y0: ys[0] - dy / 2, y1: ys[ys.length - 1] + dy / 2 },
+        over: (g, X, Y) => {
+          g.font = "11px system-ui, sans-serif"; g.textAlign = "left"; g.textBaseline = "bottom"; g.lineWidth = 3;
+          codim2.forEach((q, k) => {
+            const text = (q.type.startsWith("resonance_") ? q.type.slice(10).replace("_", ":") : q.type.replace(/_/g, " ")) + (q.note ? "?" : "");
+            const near = codim2.slice(0, k).filter((o) => Math.abs(X(o.x) - X(q.x)) < 40 && Math.abs(Y(o.y) - Y(q.y)) < 14).length;
+            const x = X(q.x) + 7, y = Y(q.y) - 4 + 13 * near;
+            g.strokeStyle = "#fff"; g.strokeText(text, x, y); g.fillStyle = "#222"; g.fillText(text, x, y);
+          });
+        },
         under: (g, X, Y) => { for (const c of cells) if (c.spectral_radius !== null && c.spectral_radius !== undefined) {
           g.fillStyle = colour(c.spectral_radius); g.globalAlpha = 0.55;
           g.fillRect(X(c.x - dx / 2), Y(c.y + dy / 2), X(c.x + dx / 2) - X(c.x - dx / 2) + 0.5, Y(c.y - dy / 2) - Y(c.y + dy / 2) + 0.5); g.globalAlpha = 1; } },
-        caption: "S: stable cycle, u: unstable (the terminal's symbols); cells coloured by spectral radius (scale below); bifurcation curves in purple. Hover a cell for its values." });
+        caption: "S: stable cycle, u: unstable (the terminal's symbols); cells coloured by spectral radius (scale below); bifurcation curves in purple " +
+          "(continued in both keys where boundaries.json has their trace), codimension-two points on them as orange diamonds, named (1:4: a 1:4 resonance; ?: uncertain). Hover a cell or point for its values." });
       const bar = [], barx = [];
       for (let k = 0; k <= 100; ++k) { barx.push(k / 50); bar.push(0); }
       Plot(s, { id: "colour_bar_" + figures.length, width: 700, height: 92, xlabel: "spectral radius (cell colour)", ylabel: "", noYTicks: true,
