@@ -35,6 +35,12 @@ StabilityAnalysis analyze_at(const std::string& config, double tol, bool accurac
   return analyze_stability(*map, o);
 }
 
+// gait_animation of the map's limit cycle ({"ok": false} when analyze finds none).
+nlohmann::json animation_of_cycle(ReturnMap& map) {
+  const StabilityAnalysis a = analyze_stability(map);
+  if (!a.converged) return {{"ok", false}};
+  return gait_animation(map, a.fixed_point.x);
+}
 Eigen::Vector3d at(const nlohmann::json& points, size_t i) {
   return {points[i][0].get<double>(), points[i][1].get<double>(), points[i][2].get<double>()};
 }
@@ -107,9 +113,7 @@ TEST(GaitAnimation, RigidLegsToeOnTheGroundAtHeelStrikeStrideOfTwoSteps) {
 TEST(GaitAnimation, DescribedWalkersDrawnAsTheirDescriptionsDefineThem) {
   for (const std::string cfg : {"rimless_wheel.yaml", "kneed_walker.yaml"}) {
     auto map = make_return_map(data(cfg));
-    const StabilityAnalysis a = analyze_stability(*map);
-    ASSERT_TRUE(a.converged) << cfg;
-    const nlohmann::json g = gait_animation(*map, a.fixed_point.x);
+    const nlohmann::json g = animation_of_cycle(*map);
     ASSERT_TRUE(g["ok"].get<bool>()) << cfg;
     const auto& d = g["drawing"];
     const auto& b = g["bodies"];
@@ -167,9 +171,8 @@ TEST(GaitAnimation, DescribedWalkersDrawnAsTheirDescriptionsDefineThem) {
 TEST(GaitAnimation, TorqueChannelsNamedByTheirTermsSumToTheTotal) {
   for (const std::string cfg : {"controlled_pd.yaml", "controlled_spline.yaml"}) {
     auto map = make_return_map(data(cfg));
-    const StabilityAnalysis a = analyze_stability(*map);
-    ASSERT_TRUE(a.converged) << cfg;
-    const nlohmann::json g = gait_animation(*map, a.fixed_point.x);
+    const nlohmann::json g = animation_of_cycle(*map);
+    ASSERT_TRUE(g["ok"].get<bool>()) << cfg;
     std::map<std::string, std::vector<std::string>> terms;
     for (const auto& t : g["torques"]) terms[t["column"]] = t["terms"].get<std::vector<std::string>>();
     EXPECT_EQ(terms["tau_dcp"], std::vector<std::string>{"decoupling"}) << cfg;
