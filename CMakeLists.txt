@@ -55,6 +55,7 @@ add_library(stridemap
   src/config/keys.cpp
   src/registered_keys.cpp
   src/scenario/scenario.cpp
+  src/scenario/system_commands.cpp
   src/scenario/model_options.cpp
   src/scenario/models.cpp
   src/scenario/model_setup.cpp

@@ -9,7 +9,7 @@
 
 #include "cli_common.hpp"
 #include "stridemap/scenario/models.hpp"
-#include "stridemap/scenario/runtime_models.hpp"
+#include "stridemap/scenario/system_commands.hpp"
 
 namespace stridemap::cli {
 
@@ -97,19 +97,22 @@ void print(const json& j, bool as_json) {
 
 }  // namespace
 
-// The registered system evaluates itself (hybrid/walker_traits.hpp: describe, impact_report).
+// The scenario's system evaluates itself (hybrid/walker_traits.hpp: describe, impact_report), shipped
+// or registered at run time (scenario/system_commands.hpp).
+namespace {
+Eigen::VectorXd state_of(const std::string& option, const std::string& key, const std::string& text, int nq) {
+  const std::vector<double> v = state_values(option, key, text, static_cast<size_t>(nq));
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), nq);
+}
+}  // namespace
+
 int run_model(const CommonOptions& o, const std::string& qs, const std::string& qds, const std::string& side_s) {
   const Scenario sc = build_scenario(load_config(o));
+  const int nq = model_info(sc.model_type).nq;
+  const Eigen::VectorXd q = state_of("--q", "initial.q", qs, nq), qd = state_of("--qd", "initial.qd", qds, nq);
   json j;
   j["model"] = sc.model_type;
-  std::visit(
-      [&](const auto& system) {
-        using System = std::decay_t<decltype(system)>;
-        const auto q = state_values("--q", "initial.q", qs, System::nq), qd = state_values("--qd", "initial.qd", qds, System::nq);
-        system.describe(Eigen::Map<const Eigen::VectorXd>(q.data(), System::nq),
-                        Eigen::Map<const Eigen::VectorXd>(qd.data(), System::nq), side_of(side_s), j);
-      },
-      compile_time_system(sc, "model"));
+  scenario_commands(sc).describe(q, qd, side_of(side_s), j);
   print(j, o.json);
   return 0;
 }
@@ -117,17 +120,12 @@ int run_model(const CommonOptions& o, const std::string& qs, const std::string& 
 int run_impact(const CommonOptions& o, const std::string& qs, const std::string& qds, const std::string& side_s,
                bool inverse) {
   const Scenario sc = build_scenario(load_config(o));
+  const int nq = model_info(sc.model_type).nq;
+  const Eigen::VectorXd q = state_of("--q", "initial.q", qs, nq), qd = state_of("--qd", "initial.qd", qds, nq);
   json j;
   j["model"] = sc.model_type;
   j["direction"] = inverse ? "inverse (post-impact -> pre-impact)" : "forward (pre-impact -> post-impact)";
-  std::visit(
-      [&](const auto& system) {
-        using System = std::decay_t<decltype(system)>;
-        const auto q = state_values("--q", "initial.q", qs, System::nq), qd = state_values("--qd", "initial.qd", qds, System::nq);
-        system.impact_report(Eigen::Map<const Eigen::VectorXd>(q.data(), System::nq),
-                             Eigen::Map<const Eigen::VectorXd>(qd.data(), System::nq), side_of(side_s), inverse, j);
-      },
-      compile_time_system(sc, "impact"));
+  scenario_commands(sc).impact_report(q, qd, side_of(side_s), inverse, j);
   print(j, o.json);
   return 0;
 }

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The report page in a real browser: `stridemap report` pages (biped3d with every kind of --include
-folder, the compass gait, the simplest walker) are loaded by headless Chromium, driven through its
+folder, the compass gait, the simplest walker, the kneed walker) are loaded by headless Chromium, driven through its
 DevTools protocol over a pipe (--remote-debugging-pipe: no port, no websocket library, standard library
 only). Each page must load with no console error or uncaught exception and no network request beyond the
 file itself; every figure must have drawn (its canvas is not blank); the animation must advance (two
@@ -203,6 +203,8 @@ def main():
                     "--include", tmp + "/smap", "--include", tmp + "/orbit", "--include", tmp + "/rob"],
         "compass_gait": ["report", cg, "--out", tmp + "/rcg"],
         "simplest_walker": ["report", os.path.join(data, "simplest_walker.yaml"), "--out", tmp + "/rsw"],
+        # a described walker, drawn from its description (hip_position, swing contact)
+        "kneed_walker": ["report", os.path.join(data, "kneed_walker.yaml"), "--out", tmp + "/rkw"],
     }
     browser = Browser(chromium, os.path.join(tmp, "profile"))
     passed = failed = 0

@@ -69,6 +69,10 @@ struct RodLegWalker {
     using std::cos;
     return l * cos(q[0]);
   }
+  template <class T>  // where `report` draws the hip
+  Eigen::Matrix<T, 2, 1> hip_position(const Eigen::Matrix<T, 2, 1>& q, int) const {
+    return l * up(q[0]);
+  }
   static void rotate_frame(Eigen::Vector2d& q, double angle) { q.array() -= angle; }
 };
 

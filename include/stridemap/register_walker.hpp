@@ -10,8 +10,8 @@
 // register_walker<System>() instantiates the return map and the disturbed walker for System in the
 // user's program (returnmap/concrete_map.hpp, robustness/concrete_walker.hpp) and adds them to the
 // model registry at run time (scenario/runtime_models.hpp): model.type, the model.* keys in
-// `stridemap keys`, analyze, design, continue, curve, orbit-diagram, stability-map and robustness then
-// take it. simulate, model, impact and report need the system's type in the library and say so.
+// `stridemap keys` and every command (analyze, design, continue, curve, orbit-diagram, stability-map,
+// robustness, simulate, model, impact, report: scenario/system_commands.hpp) then take it.
 #pragma once
 
 #include <memory>
@@ -20,6 +20,7 @@
 #include "stridemap/returnmap/concrete_map.hpp"
 #include "stridemap/robustness/concrete_walker.hpp"
 #include "stridemap/scenario/runtime_models.hpp"
+#include "stridemap/scenario/system_commands.hpp"
 
 namespace stridemap {
 
@@ -36,7 +37,9 @@ void register_walker() {
     return std::make_unique<detail::ConcreteWalker<System>>(build_scenario(c));
   };
   m.build = [](const Config& c, const FallLimits& falls, SystemSetup& setup) { (void)System::build(c, falls, setup); };
+  m.commands = [](const Scenario& sc) { return system_commands<System>(sc); };
   register_runtime_model(std::move(m));
 }
 
 }  // namespace stridemap
+

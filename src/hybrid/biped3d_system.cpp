@@ -175,6 +175,16 @@ void Biped3dSystem::channels(double t, const State& x, const Mode& mode, double*
 
 
 // `stridemap model`
+DrawnBodies Biped3dSystem::drawn_bodies(const Eigen::VectorXd& q, int side) const {
+  const Biped3dPoints<double> p = model_.points<double>(q.head<3>(), side);
+  DrawnBodies b;
+  b.hip = p.hip;
+  b.pelvis = p.pelvis;
+  b.swing_hip = p.swing_hip;
+  b.toe = p.toe;
+  return b;
+}
+
 void Biped3dSystem::describe(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int s, nlohmann::json& j) const {
   const Eigen::Vector3d q = qv, qd = qdv;
   const Biped3d& m = model_;

@@ -67,6 +67,15 @@ void SimplestWalkerSystem::channels(double, const State& x, const Mode&, double*
 
 
 // `stridemap model` and `stridemap impact` for the compass gait (no support side)
+DrawnBodies CompassGaitSystem::drawn_bodies(const Eigen::VectorXd& q, int) const {
+  Eigen::Vector2d stance, hip, swing, toe;
+  model_.points<double>(q.head<2>(), stance, hip, swing, toe);
+  DrawnBodies b;
+  b.hip = b.pelvis = b.swing_hip = {hip[0], 0.0, hip[1]};
+  b.toe = {toe[0], 0.0, toe[1]};
+  return b;
+}
+
 void CompassGaitSystem::describe(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int, nlohmann::json& j) const {
   const Eigen::Vector2d q = qv, qd = qdv;
   const CompassGait& m = model_;
@@ -102,6 +111,16 @@ void CompassGaitSystem::impact_report(const Eigen::VectorXd& qv, const Eigen::Ve
 }
 
 // The m/M -> 0 limit has no mass matrix: the equations are given directly as accelerations.
+// Garcia's geometry (the one toe_height and toe_forward use), in leg lengths: theta, the stance leg
+// from the slope normal (positive: hip behind the foot), phi, between the legs.
+DrawnBodies SimplestWalkerSystem::drawn_bodies(const Eigen::VectorXd& q, int) const {
+  const double th = q[0], ph = q[1];
+  DrawnBodies b;
+  b.hip = b.pelvis = b.swing_hip = {-std::sin(th), 0.0, std::cos(th)};
+  b.toe = b.hip + Eigen::Vector3d(std::sin(th - ph), 0.0, -std::cos(th - ph));
+  return b;
+}
+
 void SimplestWalkerSystem::describe(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int,
                                     nlohmann::json& j) const {
   const Eigen::Vector2d q = qv, qd = qdv;

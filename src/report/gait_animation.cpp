@@ -1,13 +1,10 @@
-// The walker's bodies over one stride of a limit cycle (see the header). Kinematics from the models'
-// own forward kinematics (Biped3d::points, CompassGait::points); the simplest walker's is Garcia's
-// geometry, the one its toe_height and toe_forward use.
+// The walker's bodies over one stride of a limit cycle (see the header). Kinematics from each system's
+// drawn_bodies (hybrid/walker_traits.hpp), for any registered walker (scenario/system_commands.hpp).
 #include "stridemap/report/gait_animation.hpp"
 
 #include <cmath>
-#include <variant>
 
-#include "stridemap/scenario/runtime_models.hpp"
-#include "stridemap/scenario/scenario.hpp"
+#include "stridemap/scenario/system_commands.hpp"
 
 namespace stridemap {
 
@@ -15,44 +12,20 @@ using nlohmann::json;
 
 namespace {
 
-// Bodies relative to the stance foot, in the ground frame (x, y, z).
-struct Bodies {
-  Eigen::Vector3d hip, pelvis, swing_hip, toe;
-};
-
-Bodies bodies_of(const AnySystem& system, const Eigen::VectorXd& q, int side) {
-  Bodies b;
-  if (const auto* s = std::get_if<Biped3dSystem>(&system)) {
-    const Biped3dPoints<double> p = s->model().points<double>(q.head<3>(), side);
-    b = {p.hip, p.pelvis, p.swing_hip, p.toe};
-  } else if (const auto* s = std::get_if<CompassGaitSystem>(&system)) {
-    Eigen::Vector2d stance, hip, swing, toe;
-    s->model().points<double>(q.head<2>(), stance, hip, swing, toe);
-    b.hip = {hip[0], 0.0, hip[1]};
-    b.toe = {toe[0], 0.0, toe[1]};
-  } else {
-    // theta: stance leg from the slope normal (positive: hip behind the foot), phi: between the legs
-    const double th = q[0], ph = q[1];
-    b.hip = {-std::sin(th), 0.0, std::cos(th)};
-    b.toe = b.hip + Eigen::Vector3d(std::sin(th - ph), 0.0, -std::cos(th - ph));
-  }
-  if (!std::holds_alternative<Biped3dSystem>(system)) b.pelvis = b.swing_hip = b.hip;
-  return b;
-}
-
 json xyz(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
 
 }  // namespace
 
 json gait_animation(ReturnMap& map, const Eigen::VectorXd& x, int samples) {
   const Scenario sc = build_scenario(map.config());
-  const bool is3d = std::holds_alternative<Biped3dSystem>(compile_time_system(sc, "report"));
+  const SystemCommands system = scenario_commands(sc);
+  const bool is3d = system.spatial;
   const MapEvaluation ev = map.evaluate(x, false);
   json j;
   j["model"] = map.model_type();
   j["dimensions"] = is3d ? 3 : 2;
   j["slope"] = map.config().number("ground.slope");
-  const bool scaled = map.model_type() == "simplest_walker";  // Garcia's units: leg length l, time sqrt(l/g)
+  const bool scaled = model_info(map.model_type()).dimensionless;  // leg length l, time sqrt(l/g)
   j["length_unit"] = scaled ? "leg lengths" : "m";
   j["time_unit"] = scaled ? "sqrt(l/g)" : "s";
   j["seconds_per_time_unit"] = scaled ? std::sqrt(1.0 / 9.81) : 1.0;  // drawn as a 1 m leg
@@ -94,7 +67,7 @@ json gait_animation(ReturnMap& map, const Eigen::VectorXd& x, int samples) {
       Eigen::VectorXd s = Eigen::Map<const Eigen::VectorXd>(r.data() + first_q, n);
       int sd = int(r[4]);
       if (copy == 1) s = mirror * s, sd = -sd;
-      const Bodies b = bodies_of(sc.system, s.head(nq), sd);
+      const DrawnBodies b = system.drawn_bodies(s.head(nq), sd);
       t.push_back(r[0] - rows.front()[0] + copy * ev.time);
       side.push_back(sd);
       locked.push_back(int(r[3]));

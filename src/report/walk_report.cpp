@@ -5,41 +5,13 @@
 #include <functional>
 #include <sstream>
 
-#include "stridemap/hybrid/walk.hpp"
 #include "stridemap/returnmap/compute_budget.hpp"
 #include "stridemap/robustness/walker.hpp"
-#include "stridemap/scenario/runtime_models.hpp"
+#include "stridemap/scenario/system_commands.hpp"
 
 namespace stridemap {
 
 using nlohmann::json;
-
-namespace {
-
-json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
-
-template <int N>
-json step_json(const StepResult<N>& s, long index) {
-  json j;
-  j["step"] = index;
-  j["outcome"] = outcome_name(s.outcome);
-  if (!s.detail.empty()) j["detail"] = s.detail;
-  j["side"] = side_name(s.mode_start.side);
-  j["duration"] = s.duration;
-  j["step_length"] = s.step_length;
-  j["lock_time"] = s.lock_time;
-  j["legs_pass_time"] = s.arm_time;
-  j["ef_denominator_crossings"] = s.counter_crossings;
-  j["x_start"] = vec_json(s.x_start);
-  j["x_minus"] = vec_json(s.x_minus);
-  if (s.outcome == Outcome::kWalking) {
-    j["x_plus"] = vec_json(s.x_plus);
-    j["impulse"] = vec_json(s.impulse);
-    j["kinetic_energy_loss"] = s.kinetic_energy_loss;
-  }
-  j["rhs_evaluations"] = s.stats.rhs_evals;
-  return j;
-}
 
 json disturbance_json(const StepDisturbance& d) {
   json j;
@@ -56,6 +28,8 @@ json disturbance_json(const StepDisturbance& d) {
   }
   return j;
 }
+
+namespace {
 
 // The step disturbances of the config's section (sample 0), or none.
 std::unique_ptr<SampleDisturbances> step_disturbances(const Config& config) {
@@ -93,68 +67,8 @@ WalkReport ConfigWalk::run(const std::string& config_label, bool record) {
     applied.push_back(disturbances_->step(k));
     return &applied.back();
   };
-  WalkReport out;
-  json& report = out.summary;
-  std::visit(
-      [&](const auto& system) {
-        using System = std::decay_t<decltype(system)>;
-        constexpr int N = System::N;
-        HybridSimulator<System> sim(system, sc.integrator);
-        TrajectoryRecorder rec;
-        rec.dt = sc.sample_dt;
-        const typename System::State x0 = sc.x0;
-        applied.reserve(static_cast<size_t>(steps));  // pointers into it stay valid
-        const WalkResult<N> w = walk(sim, x0, sc.mode0, steps, record ? &rec : nullptr, disturb);
-        report["model"] = sc.model_type;
-        report["control"] = sc.control_description;
-        report["config"] = config_label;
-        report["coordinates"] = System::coordinate_names();
-        report["steps_requested"] = steps;
-        report["steps_completed"] = w.steps_completed;
-        report["outcome"] = outcome_name(w.outcome);
-        if (!w.detail.empty()) report["detail"] = w.detail;
-        json sj = json::array();
-        std::ostringstream sc_csv;
-        sc_csv.precision(12);
-        sc_csv << "step,side,outcome,duration,step_length,lock_time,ef_denominator_crossings";
-        for (const auto& c : System::coordinate_names()) sc_csv << "," << c << "_plus";
-        if (disturbances) sc_csv << ",ground_height,slope_offset,push_applied";
-        sc_csv << "\n";
-        long total_rhs = 0;
-        for (size_t k = 0; k < w.steps.size(); ++k) {
-          const auto& s = w.steps[k];
-          sj.push_back(step_json(s, long(k)));
-          if (disturbances) {
-            sj.back()["disturbance"] = disturbance_json(applied[k]);
-            sj.back()["push_applied"] = s.push_applied;
-          }
-          total_rhs += s.stats.rhs_evals;
-          sc_csv << k << "," << side_name(s.mode_start.side) << "," << outcome_name(s.outcome) << "," << s.duration
-                 << "," << s.step_length << "," << s.lock_time << "," << s.counter_crossings;
-          for (int i = 0; i < N; ++i) sc_csv << "," << (s.outcome == Outcome::kWalking ? s.x_plus[i] : NAN);
-          if (disturbances)
-            sc_csv << "," << applied[k].ground_height << "," << applied[k].slope_offset << "," << (s.push_applied ? 1 : 0);
-          sc_csv << "\n";
-        }
-        report["steps"] = sj;
-        if (disturbances) {
-          const DisturbanceSpec& d = disturbances->spec();
-          report["disturbed"] = {{"sample", 0}, {"seed", d.seed}};
-          if (d.push.active()) report["disturbed"]["push_time"] = d.push.time();
-        }
-        report["rhs_evaluations"] = total_rhs;
-        // settling: change of the post-impact state between the last two same-side steps
-        if (w.steps_completed >= 3) {
-          const auto& a = w.steps[w.steps_completed - 1].x_plus;
-          const auto& b = w.steps[w.steps_completed - 3].x_plus;
-          report["last_stride_change"] = (a - b).norm();
-        }
-        out.columns = std::move(rec.columns);
-        out.rows = std::move(rec.rows);
-        out.steps_csv = sc_csv.str();
-      },
-      compile_time_system(sc, "simulate"));
-  return out;
+  applied.reserve(static_cast<size_t>(steps));  // pointers into it stay valid
+  return scenario_commands(sc).walk(steps, record, config_label, disturbances, applied, disturb);
 }
 
 }  // namespace stridemap

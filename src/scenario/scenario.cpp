@@ -44,14 +44,6 @@ FallLimits fall_limits_from_config(const Config& c) {
   return falls;
 }
 
-const AnySystem& compile_time_system(const Scenario& sc, const std::string& command) {
-  if (runtime_model(sc.model_type))
-    throw ConfigError("model.type: " + sc.model_type + " is a walker registered at run time; `" + command +
-                      "` runs on the shipped walkers only (analyze, design, continue, curve, orbit-diagram, "
-                      "stability-map and robustness take it)");
-  return sc.system;
-}
-
 Scenario build_scenario(const Config& c) {
   Scenario s;
   s.config = c;

@@ -76,6 +76,7 @@ class Biped3dSystem : public EventLayout, public WalkerTraits {
   void describe(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, nlohmann::json& out) const;
   void impact_report(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, bool inverse,
                      nlohmann::json& out) const;
+  DrawnBodies drawn_bodies(const Eigen::VectorXd& q, int side) const;
 
   // Plant/controller differences (see the header comment). The controller model must have the
   // plant's structure (same equations); torque limits apply to the total commanded torque of each

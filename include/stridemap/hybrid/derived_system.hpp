@@ -244,6 +244,23 @@ class DerivedSystem : public EventLayout, public WalkerTraits {
   }
   double hip_height(const State& x) const { return model_.description().template hip_height<double>(Q(x.template head<nq>())); }
 
+  // ---- `stridemap report`'s drawing: the swing contact as the toe, the description's hip_position
+  // (model/walker_description.hpp; without one, hip_height above the stance contact)
+  DrawnBodies drawn_bodies(const Eigen::VectorXd& qv, int side) const {
+    const Q q = qv;
+    const D& d = model_.description();
+    DrawnBodies b;
+    Eigen::Matrix<double, dim, 1> hip = Eigen::Matrix<double, dim, 1>::Zero();
+    if constexpr (description_detail::has_hip_position<D>::value) {
+      hip = d.template hip_position<double>(q, side);
+    } else {
+      hip[dim - 1] = d.template hip_height<double>(q);
+    }
+    b.hip = b.pelvis = b.swing_hip = ground_vector_xyz(hip);
+    b.toe = ground_vector_xyz(Eigen::Matrix<double, dim, 1>(d.template swing_contact<double>(q, side)));
+    return b;
+  }
+
   // ---- `stridemap model` and `stridemap impact`
   void describe(const Eigen::VectorXd& qv, const Eigen::VectorXd& qdv, int side, nlohmann::json& j) const {
     const Q q = qv, qd = qdv;
@@ -295,6 +312,19 @@ class DerivedSystem : public EventLayout, public WalkerTraits {
     add_impact_json(j, inverse, q, qd, Q(r.q_plus), Q(r.qd_plus), r.impulse, r.trailing_velocity,
                     model_.kinetic_energy(q, qd, side), model_.kinetic_energy(Q(r.q_plus), Q(r.qd_plus), r.side_plus),
                     out.valid, out.invalid_reason);
+    // The impulse acts at the new contact, so the angular momentum about it is kept (the physics
+    // suite's check, tests/test_physics_suite.cpp): before, about the landing point in the old
+    // description; after, about the new stance contact (the origin) in the new one. Massless bodies
+    // of a limit carry none.
+    using P = Eigen::Matrix<double, dim, 1>;
+    const Eigen::Vector3d Lm =
+        model_.angular_momentum(q, qd, side, P(model_.description().template swing_contact<double>(q, side)));
+    const Eigen::Vector3d Lp = model_.angular_momentum(Q(r.q_plus), Q(r.qd_plus), r.side_plus, P::Zero());
+    if constexpr (dim == 2) {
+      j["angular_momentum_about_impact_point"] = {{"before", Lm[1]}, {"after", Lp[1]}};
+    } else {
+      j["angular_momentum_about_impact_point"] = {{"before", vector_json(Lm)}, {"after", vector_json(Lp)}};
+    }
   }
 
  private:
@@ -319,6 +349,14 @@ class DerivedSystem : public EventLayout, public WalkerTraits {
   static Eigen::Vector3d ground_vector(const Eigen::Matrix<double, dim, 1>& v) {
     if constexpr (dim == 2) {
       return Eigen::Vector3d(v[0], v[1], 0.0);  // planar impulses are (x, z, 0) (hybrid/events.hpp)
+    } else {
+      return v;
+    }
+  }
+  // a position in the ground frame (x, y, z): planar (x, z) has y = 0
+  static Eigen::Vector3d ground_vector_xyz(const Eigen::Matrix<double, dim, 1>& v) {
+    if constexpr (dim == 2) {
+      return Eigen::Vector3d(v[0], 0.0, v[1]);
     } else {
       return v;
     }

@@ -44,6 +44,7 @@ class CompassGaitSystem : public EventLayout, public WalkerTraits {
   void describe(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, nlohmann::json& out) const;
   void impact_report(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, bool inverse,
                      nlohmann::json& out) const;
+  DrawnBodies drawn_bodies(const Eigen::VectorXd& q, int side) const;
 
   // Per-step disturbance (hybrid/disturbance.hpp): landing height and slope; no controller.
   void apply_step_disturbance(const StepDisturbance& d) {
@@ -135,6 +136,7 @@ class SimplestWalkerSystem : public EventLayout, public WalkerTraits {
   void describe(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, nlohmann::json& out) const;
   void impact_report(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int side, bool inverse,
                      nlohmann::json& out) const;
+  DrawnBodies drawn_bodies(const Eigen::VectorXd& q, int side) const;
 
   // Per-step disturbance (hybrid/disturbance.hpp): landing height [leg lengths] and slope.
   void apply_step_disturbance(const StepDisturbance& d) {

@@ -11,6 +11,7 @@
 //   static System build(const Config&, FallLimits, SystemSetup&);  from a validated config
 //   void describe(q, qd, side, json&) const;    `stridemap model`: M, C, g, energies, toe, CoM
 //   void impact_report(q, qd, side, inverse, json&) const;  `stridemap impact`
+//   DrawnBodies drawn_bodies(q, side) const;    `stridemap report`'s drawing of the walker
 #pragma once
 
 #include <Eigen/Dense>
@@ -41,6 +42,14 @@ struct WalkerTraits {
   static std::string lock_structural_zero_explanation() {
     return "1 from the hip lock (qd3 = 0 is imposed, its pre-lock value is forgotten)";
   }
+};
+
+// The points `stridemap report` draws the walker with (report/gait_animation.hpp): hip, pelvis end,
+// swing hip and swing toe, relative to the stance contact in the ground frame (x forward, y left,
+// z up; a planar walker's y is 0 and its pelvis and swing hip are its hip).
+struct DrawnBodies {
+  Eigen::Vector3d hip = Eigen::Vector3d::Zero(), pelvis = Eigen::Vector3d::Zero(),
+                  swing_hip = Eigen::Vector3d::Zero(), toe = Eigen::Vector3d::Zero();
 };
 
 // What a system's build() sets besides the system itself.

@@ -86,8 +86,12 @@ struct KneedWalkerDescription {
     return leg() * cos(q[0]);
   }
   template <class T>
-  Eigen::Matrix<T, 2, 1> push_point(const Eigen::Matrix<T, 3, 1>& q, int) const {
-    return leg() * dir(q[0]);  // the hip
+  Eigen::Matrix<T, 2, 1> hip_position(const Eigen::Matrix<T, 3, 1>& q, int) const {
+    return leg() * dir(q[0]);
+  }
+  template <class T>
+  Eigen::Matrix<T, 2, 1> push_point(const Eigen::Matrix<T, 3, 1>& q, int side) const {
+    return hip_position<T>(q, side);  // a push acts on the hip
   }
   static void rotate_frame(Eigen::Vector3d& q, double angle) {
     q[0] -= angle;  // absolute angles turn with the ground; the knee's is relative

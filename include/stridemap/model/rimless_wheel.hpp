@@ -68,11 +68,16 @@ struct RimlessWheelDescription {
     using std::sin;
     return l * sin(q[0]);
   }
+  // the hub (drawn as the hip; a push acts there)
   template <class T>
-  Eigen::Matrix<T, 2, 1> push_point(const Eigen::Matrix<T, 1, 1>& q, int) const {
+  Eigen::Matrix<T, 2, 1> hip_position(const Eigen::Matrix<T, 1, 1>& q, int) const {
     using std::cos;
     using std::sin;
     return l * Eigen::Matrix<T, 2, 1>(sin(q[0]), cos(q[0]));
+  }
+  template <class T>
+  Eigen::Matrix<T, 2, 1> push_point(const Eigen::Matrix<T, 1, 1>& q, int side) const {
+    return hip_position<T>(q, side);
   }
   static void rotate_frame(Eigen::Matrix<double, 1, 1>& q, double angle) { q[0] -= angle; }
 };

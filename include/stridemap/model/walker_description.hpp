@@ -42,6 +42,8 @@
 //                                      the identity, no mirror); declared mirrors are tested
 //   template <class T> T arming(q, side) const;  upward zero arms heel strike (default: the swing
 //                                      contact's x, "legs pass")
+//   template <class T> Eigen::Matrix<T, dim, 1> hip_position(q, side) const;  the hip, as `stridemap
+//                                      report` draws it (default: hip_height above the stance contact)
 //   template <class T> Eigen::Matrix<T, dim, 1> push_point(q, side) const;  where a push acts
 //                                      (default: none, the model has no push model)
 //   static void rotate_frame(Eigen::Matrix<double, nq, 1>& q, double angle);  the same configuration
@@ -105,6 +107,13 @@ struct has_push_point : std::false_type {};
 template <class D>
 struct has_push_point<
     D, std::void_t<decltype(std::declval<const D&>().template push_point<double>(std::declval<const QVec<D>&>(), 1))>>
+    : std::true_type {};
+
+template <class D, class = void>
+struct has_hip_position : std::false_type {};
+template <class D>
+struct has_hip_position<
+    D, std::void_t<decltype(std::declval<const D&>().template hip_position<double>(std::declval<const QVec<D>&>(), 1))>>
     : std::true_type {};
 
 template <class D, class = void>

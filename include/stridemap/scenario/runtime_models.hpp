@@ -20,6 +20,7 @@ namespace stridemap {
 
 class ReturnMap;
 class DisturbedWalker;
+struct SystemCommands;
 
 struct RuntimeModel {
   ModelInfo info;  // its traits and keys, as for a compile-time one (model_info_of below)
@@ -27,6 +28,8 @@ struct RuntimeModel {
   std::function<std::unique_ptr<DisturbedWalker>(const Config&)> make_walker;
   // the system's build(): the initial state and mode (and the model's config checks)
   std::function<void(const Config&, const FallLimits&, SystemSetup&)> build;
+  // simulate, model, impact and report on its system (scenario/system_commands.hpp)
+  std::function<SystemCommands(const Scenario&)> commands;
 };
 
 // Adds a model (std::logic_error for a name already registered, or once the registry has been read:
@@ -34,9 +37,6 @@ struct RuntimeModel {
 void register_runtime_model(RuntimeModel model);
 // The runtime model of model.type `type`, or nullptr (a compile-time one, or none).
 const RuntimeModel* runtime_model(const std::string& type);
-// The scenario's system for the commands that visit it (simulate, model, impact, report): a runtime
-// model's is not in the library, a ConfigError naming model.type and the command says so.
-const AnySystem& compile_time_system(const Scenario& sc, const std::string& command);
 // falls.* of a config (the scenario's FallLimits).
 FallLimits fall_limits_from_config(const Config& c);
 
