@@ -64,6 +64,38 @@ IntegratorOptions tight() {
   return o;
 }
 
+// Central differences (h = 1e-6) of one step's post-impact state in its start state (the steps walk).
+template <class System>
+typename HybridSimulator<System>::Jacobian central_difference_step_jacobian(HybridSimulator<System>& sim,
+                                                                            const typename System::State& x0) {
+  typename HybridSimulator<System>::Jacobian fd;
+  const double h = 1e-6;
+  for (int k = 0; k < System::N; ++k) {
+    typename System::State xp = x0, xm = x0;
+    xp[k] += h;
+    xm[k] -= h;
+    const auto rp = sim.step(xp, Mode{}), rm = sim.step(xm, Mode{});
+    EXPECT_EQ(rp.outcome, Outcome::kWalking);
+    EXPECT_EQ(rm.outcome, Outcome::kWalking);
+    fd.col(k) = (rp.x_plus - rm.x_plus) / (2.0 * h);
+  }
+  return fd;
+}
+
+// The step from x0 with its exact Jacobian (sensitivities and saltation matrices), checked against
+// central differences: a map integrated to 1e-12 has their error O(h^2) + O(1e-12 / h).
+template <class System>
+StepResult<System::N> expect_exact_step_jacobian_equals_differences(HybridSimulator<System>& sim,
+                                                                    const typename System::State& x0) {
+  const StepResult<System::N> r = sim.step(x0, Mode{}, true);
+  EXPECT_EQ(r.outcome, Outcome::kWalking) << r.detail;
+  EXPECT_TRUE(r.has_jacobian);
+  const auto fd = central_difference_step_jacobian(sim, x0);
+  EXPECT_LT((r.jacobian - fd).cwiseAbs().maxCoeff(), 1e-5 * (1.0 + fd.cwiseAbs().maxCoeff()))
+      << "exact\n" << r.jacobian << "\nfd\n" << fd;
+  return r;
+}
+
 }  // namespace
 
 TEST(Controllers, PdClosedLoopSatisfiesEquationOneAndPowerBalance) {
@@ -162,23 +194,7 @@ TEST(Controllers, PdOnADescribedWalkerPowerBalance) {
 TEST(Controllers, PdOnADescribedWalkerExactStepJacobianEqualsFiniteDifferences) {
   HybridSimulator<ControlledCompass> sim(controlled_compass(2.0, 0.2), tight());
   const ControlledCompass::State x0(-0.2, 0.4, 1.0, -0.5);  // the compass gait's default start
-  const auto r = sim.step(x0, Mode{}, true);
-  ASSERT_EQ(r.outcome, Outcome::kWalking) << r.detail;
-  ASSERT_TRUE(r.has_jacobian);
-  HybridSimulator<ControlledCompass>::Jacobian fd;
-  const double h = 1e-6;
-  for (int k = 0; k < 4; ++k) {
-    ControlledCompass::State xp = x0, xm = x0;
-    xp[k] += h;
-    xm[k] -= h;
-    const auto rp = sim.step(xp, Mode{}), rm = sim.step(xm, Mode{});
-    ASSERT_EQ(rp.outcome, Outcome::kWalking);
-    ASSERT_EQ(rm.outcome, Outcome::kWalking);
-    fd.col(k) = (rp.x_plus - rm.x_plus) / (2.0 * h);
-  }
-  // central differences of a map integrated to 1e-12: error O(h^2) + O(1e-12 / h)
-  EXPECT_LT((r.jacobian - fd).cwiseAbs().maxCoeff(), 1e-5 * (1.0 + fd.cwiseAbs().maxCoeff()))
-      << "exact\n" << r.jacobian << "\nfd\n" << fd;
+  const auto r = expect_exact_step_jacobian_equals_differences(sim, x0);
   // and the PD changed the step: the passive walker's Jacobian is another one
   HybridSimulator<DerivedSystem<CompassGaitDescription>> passive(
       DerivedSystem<CompassGaitDescription>(DerivedModel<CompassGaitDescription>(CompassGaitDescription(), 0.0523598775598),
@@ -215,4 +231,124 @@ TEST(Controllers, HipLockTermDeclaresTheLockTheSimulatorApplies) {
   // locked: the guard is off, and the field keeps qd3 = 0 (qdd3 = 0, the constraint of Eqs. 19-21)
   EXPECT_EQ(sys.guard<double>(Biped3dSystem::kHipLock, x, m), 1.0);
   EXPECT_EQ(sim.field(r.t_end, x, m)[5], 0.0);
+}
+
+// A user's term with an event of its own (control/controller.hpp): a PD on the hip whose reference
+// switches from `before` to `after` when the stance leg passes the ground normal (q_stance = 0),
+// declared as the term's guard; its reset keeps the state (mode.term_event switches the reference).
+struct SwitchingHipPd : ControlTerm {
+  using ControlTerm::operator=;
+  static const char* name() { return "switching_hip_pd"; }
+  static constexpr int channel = kUserTorque;
+  static constexpr int event_root = EventLayout::kTermEvent;
+  double kp = 2.0, kd = 0.2, before = 0.2, after = -0.4;  // [N m/rad], [N m s/rad], [rad]
+  bool switches = true;  // false: the same PD without its event (the reference stays `before`)
+  template <class T, class Plant>
+  Eigen::Matrix<T, 2, 1> torque(const Plant&, const ControlInput<T, 2>& in) const {
+    const double r = in.mode.term_event ? after : before;
+    return Eigen::Matrix<T, 2, 1>(T(0.0), kp * (r - in.q[1]) - kd * in.qd[1]);
+  }
+  template <class T, class X>
+  T guard(const X& x, const Mode&) const {
+    return switches ? T(x[0]) : T(1.0);
+  }
+  template <class X>
+  void reset(X&, Mode&) const {}
+};
+struct SwitchingControl {
+  SwitchingHipPd hip;
+  template <class F> void for_each_term(F&& f) const { f(hip); }
+  bool any() const { return hip.on; }
+  bool time_dependent() const { return false; }
+};
+using SwitchingCompass = DerivedSystem<CompassGaitDescription, SwitchingControl>;
+
+SwitchingCompass switching_compass(bool switches) {
+  SwitchingControl ctl;
+  ctl.hip = true;
+  ctl.hip.switches = switches;
+  return SwitchingCompass(SwitchingCompass::Model(CompassGaitDescription(), 0.0523598775598), FallLimits{}, ctl);
+}
+
+// The step computed independently of the simulator's event handling: fixed-step RK4 on the system's
+// field, each event (legs pass upward, the term's event either way, heel strike downward) located by
+// bisection on the step size and applied by hand; the heel strike's reset ends it.
+SwitchingCompass::State rk4_step(const SwitchingCompass& sys, const SwitchingCompass::State& x0, double& t_switch) {
+  using State = SwitchingCompass::State;
+  Mode mode;
+  const auto f = [&](const State& y) {
+    State d;
+    sys.rhs<double>(0.0, y, mode, d);
+    return d;
+  };
+  const auto rk4 = [&](const State& y, double h) {
+    const State k1 = f(y), k2 = f(y + 0.5 * h * k1), k3 = f(y + 0.5 * h * k2), k4 = f(y + h * k3);
+    return State(y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4));
+  };
+  const int roots[3] = {SwitchingCompass::kLegsPass, SwitchingCompass::kTermEvent, SwitchingCompass::kHeelStrike};
+  const int dirs[3] = {1, 0, -1};
+  const auto crosses = [&](int k, const State& a, const State& b) {
+    const double ga = sys.guard<double>(roots[k], a, mode), gb = sys.guard<double>(roots[k], b, mode);
+    return dirs[k] >= 0 && ga < 0 && gb >= 0 ? true : dirs[k] <= 0 && ga > 0 && gb <= 0;
+  };
+  State x = x0;
+  double t = 0.0;
+  const double h = 2e-4;
+  t_switch = -1.0;
+  while (t < 5.0) {
+    const State y = rk4(x, h);
+    int first = -1;
+    double tau_first = h;
+    for (int k = 0; k < 3; ++k) {
+      if (!crosses(k, x, y)) continue;
+      double lo = 0.0, hi = h;
+      while (hi - lo > 1e-15) {
+        const double mid = 0.5 * (lo + hi);
+        (crosses(k, x, rk4(x, mid)) ? hi : lo) = mid;
+      }
+      if (hi <= tau_first) tau_first = hi, first = k;
+    }
+    if (first < 0) {
+      x = y;
+      t += h;
+      continue;
+    }
+    x = rk4(x, tau_first);
+    t += tau_first;
+    if (roots[first] == SwitchingCompass::kLegsPass) mode.armed = true;
+    if (roots[first] == SwitchingCompass::kTermEvent) {
+      sys.event_reset<double>(SwitchingCompass::kTermEvent, x, mode);
+      t_switch = t;
+    }
+    if (roots[first] == SwitchingCompass::kHeelStrike) return sys.reset<double>(x, mode);
+  }
+  ADD_FAILURE() << "no heel strike";
+  return x;
+}
+
+TEST(Controllers, TermsOwnEventSwitchesTheReferenceAsAnIndependentIntegrationDoes) {
+  const SwitchingCompass sys = switching_compass(true);
+  HybridSimulator<SwitchingCompass> sim(sys, tight());
+  const SwitchingCompass::State x0(-0.2, 0.4, 1.0, -0.5);
+  const auto r = sim.step(x0, Mode{});
+  ASSERT_EQ(r.outcome, Outcome::kWalking) << r.detail;
+  ASSERT_GT(r.term_event_time, 0.0);
+  EXPECT_TRUE(r.mode_minus.term_event);
+  EXPECT_FALSE(r.mode_plus.term_event);  // the next step starts with the reference `before` again
+  double t_switch = 0.0;
+  const SwitchingCompass::State x_rk4 = rk4_step(sys, x0, t_switch);
+  EXPECT_NEAR(r.term_event_time, t_switch, 1e-9);
+  EXPECT_LT((r.x_plus - x_rk4).cwiseAbs().maxCoeff(), 1e-8) << r.x_plus.transpose() << "\n" << x_rk4.transpose();
+  // the switch changed the step: the same PD without its event lands elsewhere
+  HybridSimulator<SwitchingCompass> fixed(switching_compass(false), tight());
+  const auto rf = fixed.step(x0, Mode{});
+  ASSERT_EQ(rf.outcome, Outcome::kWalking) << rf.detail;
+  EXPECT_EQ(rf.term_event_time, -1.0);
+  EXPECT_GT((rf.x_plus - r.x_plus).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+TEST(Controllers, TermsOwnEventExactStepJacobianEqualsFiniteDifferences) {
+  HybridSimulator<SwitchingCompass> sim(switching_compass(true), tight());
+  const SwitchingCompass::State x0(-0.2, 0.4, 1.0, -0.5);
+  expect_exact_step_jacobian_equals_differences(sim, x0);
 }

@@ -88,13 +88,14 @@ struct HipLockTerm : ControlTerm {
   static const char* name() { return "hip_lock"; }
   static constexpr bool has_torque = false;
   static constexpr int channel = kLockTorque;
+  static constexpr int event_root = EventLayout::kHipLock;  // the simulator's lock slot
   template <class T, class X>
   T guard(const X& x, const Mode& mode) const {
     return (on && mode.armed && !mode.locked) ? T(x[5]) : T(1.0);
   }
   template <class X>
   static void reset(X& x, Mode& mode) {
-    x[5] = 0.0;
+    x[5] = typename X::Scalar(0.0);
     mode.locked = true;
   }
 };

@@ -22,7 +22,15 @@
 //   static constexpr bool has_torque = false; a term made of an event only (the hip lock)
 //   bool time_dependent() const;              tau depends on the step time t (reset to 0 at each
 //                                             heel strike, the one reset every term shares)
-//   guard<T>(x, mode) and reset(x, mode)      an event of its own (the hip lock: control/biped3d_terms.hpp)
+// and an event of its own (the hip lock, control/biped3d_terms.hpp; a user's, tests/test_controllers.cpp):
+//   static constexpr int event_root;          EventLayout::kTermEvent (any term), kHipLock (the lock)
+//   template <class T, class X> T guard(const X& x, const Mode& mode) const;   the event is its zero
+//   template <class X> void reset(X& x, Mode& mode) const;   the state and mode after it
+// The simulator locates the guard's zero (hybrid/simulator.hpp), applies the declared reset and, for
+// the exact Jacobian, differentiates it (ceres::Jet) into the saltation matrix. A kTermEvent happens
+// at most once a step: mode.term_event is set after it (a term reads it, e.g. to switch a reference)
+// and turns the guard off until the next heel strike. The hip lock is nothing but the paper's term's
+// event: no system or simulator applies a lock of its own to a term-controlled walker.
 #pragma once
 
 #include <Eigen/Dense>
@@ -64,6 +72,44 @@ struct ControlTerm {
   }
   bool time_dependent() const { return false; }
 };
+
+// The event root a term declares (event_root), -1 for none.
+template <class Term, class = void>
+struct term_event_root : std::integral_constant<int, -1> {};
+template <class Term>
+struct term_event_root<Term, std::void_t<decltype(Term::event_root)>> : std::integral_constant<int, Term::event_root> {};
+
+// The guard of the event the active term declares at `Root` (the constant 1, never crossing, when none
+// does or a kTermEvent has happened this step). Compile-time dispatch over the terms: no virtual call.
+template <int Root, class T, class Controller, class X>
+inline T term_event_guard(const Controller& controller, const X& x, const Mode& mode) {
+  T g = T(1.0);
+  if (Root == EventLayout::kTermEvent && mode.term_event) return g;
+  controller.for_each_term([&](const auto& term) {
+    using Term = std::decay_t<decltype(term)>;
+    if constexpr (term_event_root<Term>::value == Root) {
+      if (term.on) g = term.template guard<T>(x, mode);
+    }
+  });
+  return g;
+}
+
+// The reset of that term's event, applied to (x, mode); false when no active term declares `Root`.
+template <int Root, class Controller, class X>
+inline bool apply_term_event_reset(const Controller& controller, X& x, Mode& mode) {
+  bool applied = false;
+  controller.for_each_term([&](const auto& term) {
+    using Term = std::decay_t<decltype(term)>;
+    if constexpr (term_event_root<Term>::value == Root) {
+      if (term.on && !applied) {
+        term.reset(x, mode);
+        applied = true;
+      }
+    }
+  });
+  if (applied && Root == EventLayout::kTermEvent) mode.term_event = true;
+  return applied;
+}
 
 // No record of the terms' torques: the hot path.
 struct NoRecord {};

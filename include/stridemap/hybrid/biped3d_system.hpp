@@ -156,13 +156,14 @@ class Biped3dSystem : public EventLayout, public WalkerTraits {
     switch (root) {
       case kHeelStrike: return mode.armed ? model_.toe_height(q, mode.side) - ground_height_ : T(1.0);
       case kLegsPass: return mode.armed ? T(1.0) : model_.toe_forward(q, mode.side);
-      case kHipLock: return control_.hip_lock.template guard<T>(x, mode);
+      case kHipLock: return term_event_guard<kHipLock, T>(control_, x, mode);
       case kHipLow: {
         using std::cos;
         return cos(x[0]) * model_.params().l1 * cos(x[1]) - falls_.min_hip_height;
       }
       case kRollLimit: return falls_.max_roll * falls_.max_roll - x[0] * x[0];
       case kCounter: return control_.energy_feedback.template counter_guard<T>(x);
+      case kTermEvent: return term_event_guard<kTermEvent, T>(control_, x, mode);
     }
     return T(1.0);
   }
@@ -176,10 +177,19 @@ class Biped3dSystem : public EventLayout, public WalkerTraits {
     const double zr = p.l1 * C2 - p.l3 * C23, yr = mode.side * p.l2;
     g[kHeelStrike] = mode.armed ? -S1 * yr + C1 * zr - ground_height_ : 1.0;
     g[kLegsPass] = mode.armed ? 1.0 : p.l1 * S2 - p.l3 * S23;
-    g[kHipLock] = control_.hip_lock.guard<double>(x, mode);
+    g[kHipLock] = term_event_guard<kHipLock, double>(control_, x, mode);
     g[kHipLow] = C1 * p.l1 * C2 - falls_.min_hip_height;
     g[kRollLimit] = falls_.max_roll * falls_.max_roll - x[0] * x[0];
     g[kCounter] = control_.energy_feedback.counter_guard<double>(x);
+    g[kTermEvent] = term_event_guard<kTermEvent, double>(control_, x, mode);
+  }
+  // The reset of a controller's event (kHipLock: the paper's hip lock; kTermEvent: a term's own), as
+  // its term declares it (control/controller.hpp); the simulator differentiates it for T = Jet.
+  template <class T>
+  void event_reset(int root, StateT<T>& x, Mode& mode) const {
+    const bool applied = root == kHipLock ? apply_term_event_reset<kHipLock>(control_, x, mode)
+                                          : apply_term_event_reset<kTermEvent>(control_, x, mode);
+    if (!applied) throw std::logic_error("biped3d: an event no active control term declares");
   }
 
   // Heel strike: impact (Eq. 2), relabelling (Eq. 24), side switch (mirror).

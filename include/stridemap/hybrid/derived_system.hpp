@@ -147,6 +147,7 @@ class DerivedSystem : public EventLayout, public WalkerTraits {
           return T(1.0);
         }
       case kHipLow: return d.template hip_height<T>(q) - falls_.min_hip_height;
+      case kTermEvent: return term_event_guard<kTermEvent, T>(control_, x, mode);
       default: return T(1.0);
     }
   }
@@ -168,6 +169,17 @@ class DerivedSystem : public EventLayout, public WalkerTraits {
       return join<T>(q, model_.lock_impact(q, QT<T>(xm.template tail<nq>()), mode.side));
     } else {
       throw std::logic_error(std::string(D::name()) + ": no locking joint, no lock event");
+    }
+  }
+  // The reset of an event inside a step (the simulator differentiates it for T = Jet): kHipLock, the
+  // knee strike (lock_reset, then the locked mode); kTermEvent, the controller's term's own.
+  template <class T>
+  void event_reset(int root, StateT<T>& x, Mode& mode) const {
+    if (root == kHipLock) {
+      x = lock_reset<T>(x, mode);
+      mode.locked = true;
+    } else if (!apply_term_event_reset<kTermEvent>(control_, x, mode)) {
+      throw std::logic_error(std::string(D::name()) + ": an event no active control term declares");
     }
   }
   ImpactOutcome<N> impact(const State& xm, const Mode& mode) const {

@@ -12,6 +12,10 @@
 //               at mid-stance, written as a direction instead of an angle threshold.
 //   hip lock    (biped3d with tau_lock) the first upward zero of qd3 after arming: the end of the
 //               forward swing; from then on qd3 = 0 is a constraint until heel strike (Eqs. 19-21).
+//               The lock slot is the event of the paper's HipLockTerm (control/biped3d_terms.hpp) or
+//               a described walker's knee strike; its reset is the one they declare.
+//   term event  a control term's own event (control/controller.hpp): its guard's zero, either
+//               direction, at most once a step (mode.term_event), reset as the term declares.
 //   falls       hip below a height, |q1| beyond a limit, no heel strike within a time limit.
 // A mode that starts exactly on a guard does not trigger it again: CVODES masks a root function
 // that is zero at the initial time until it moves away from zero, and after an impact the new step
@@ -27,6 +31,7 @@ struct Mode {
   int side = 1;         // +1 right support, -1 left support (planar models: +1 always)
   bool armed = false;   // legs have passed: heel strike may happen
   bool locked = false;  // hip locked (biped3d with tau_lock)
+  bool term_event = false;  // a control term's own event (kTermEvent) has happened this step
 };
 
 enum class Outcome {
@@ -71,10 +76,11 @@ template <int N> struct ImpactOutcome {
 
 // The event functions of every hybrid system, in this order (indices into the root function vector), and
 // the direction in which each one counts: touchdown, the hip falling too low and the roll growing past
-// its limit downward, the legs passing and the hip locking upward, the energy-feedback counter either way.
+// its limit downward, the legs passing and the hip locking upward, the energy-feedback counter and a
+// control term's own event either way.
 // Each system derives from it, so the planar walkers and the 3D biped share one layout.
 struct EventLayout {
-  enum Root { kHeelStrike = 0, kLegsPass, kHipLock, kHipLow, kRollLimit, kCounter, kRoots };
+  enum Root { kHeelStrike = 0, kLegsPass, kHipLock, kHipLow, kRollLimit, kCounter, kTermEvent, kRoots };
   static void root_directions(int* dir) {
     dir[kHeelStrike] = -1;
     dir[kLegsPass] = 1;
@@ -82,6 +88,7 @@ struct EventLayout {
     dir[kHipLow] = -1;
     dir[kRollLimit] = -1;
     dir[kCounter] = 0;
+    dir[kTermEvent] = 0;
   }
 };
 

@@ -88,6 +88,11 @@ class CompassGaitSystem : public EventLayout, public WalkerTraits {
   void guards(const State& x, const Mode& mode, double* g) const {
     for (int i = 0; i < kRoots; ++i) g[i] = guard<double>(i, x, mode);
   }
+  // no event inside a step (no lock, no controller)
+  template <class T>
+  void event_reset(int, StateT<T>&, Mode&) const {
+    throw std::logic_error(std::string(name()) + ": no event inside a step");
+  }
   template <class T>
   StateT<T> reset(const StateT<T>& xm, const Mode&) const {
     StateT<T> xp;
@@ -176,6 +181,11 @@ class SimplestWalkerSystem : public EventLayout, public WalkerTraits {
   }
   void guards(const State& x, const Mode& mode, double* g) const {
     for (int i = 0; i < kRoots; ++i) g[i] = guard<double>(i, x, mode);
+  }
+  // no event inside a step (no lock, no controller)
+  template <class T>
+  void event_reset(int, StateT<T>&, Mode&) const {
+    throw std::logic_error(std::string(name()) + ": no event inside a step");
   }
   // Garcia's eq. (5) uses phi = 2 theta at heel strike; on uneven ground the inter-leg angle phi-
   // takes its place (the impulsive dynamics see only the legs' relative angle):

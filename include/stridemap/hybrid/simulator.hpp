@@ -8,9 +8,9 @@
 // every mode composed with the saltation matrix of every event inside the step,
 //     S = D_Delta + (f+ - D_Delta f-) grad_h^T / (grad_h . f-),
 // with grad_h the event function's gradient, f- and f+ the vector fields before and after the event
-// (at the same step time) and D_Delta the reset's Jacobian (identity for arming and biped3d's hip
-// lock; a system with its own lock reset, lock_reset<T>, e.g. a plastic knee lock, gets D_Delta by
-// automatic differentiation of it), and at
+// (at the same step time) and D_Delta the reset's Jacobian (identity for arming; for the lock and a
+// control term's own event, automatic differentiation of the reset the system declares, event_reset:
+// the hip lock term's qd3 = 0, a plastic knee lock, a term's switch), and at
 // the heel strike that ends the step, D_impact (I - f- grad_h^T / (grad_h . f-)): the step stops at
 // the event, so no flow follows it (D_impact by automatic differentiation of the impact). The next
 // step starts its own clock at 0, so time-dependent controllers need no further term.
@@ -59,6 +59,7 @@ template <int N> struct StepResult {
   double duration = 0.0;         // step time
   double lock_time = -1.0;       // step time of the hip lock (-1: none)
   double arm_time = -1.0;        // step time at which the legs passed
+  double term_event_time = -1.0; // step time of a control term's own event (-1: none)
   int counter_crossings = 0;     // zeros of the energy-feedback denominator
   State x_start, x_minus, x_plus;
   Mode mode_start, mode_minus, mode_plus;
@@ -252,14 +253,15 @@ class HybridSimulator {
           return fail(res, Outcome::kNoHeelStrike, "no heel strike within falls.max_step_time", t, x);
         continue;  // a sampling time
       }
-      // A root: take the most significant event (falls first, then heel strike, lock, arming).
+      // A root: take the most significant event (falls first, then heel strike, lock, a term's
+      // event, arming).
       const int* found = integ->roots_found();
       if (rec) record(*rec, t, x);
       if (found[System::kHipLow]) return fail(res, Outcome::kHipTooLow, "hip below falls.min_hip_height", t, x);
       if (found[System::kRollLimit]) return fail(res, Outcome::kRollLimit, "|q1| beyond falls.max_roll", t, x);
       int event = -1;
-      for (int r : {int(System::kHeelStrike), int(System::kHipLock), int(System::kLegsPass)})
-        if (found[r] && !(timed && r != System::kLegsPass)) {  // a time slice ignores lock and heel strike
+      for (int r : {int(System::kHeelStrike), int(System::kHipLock), int(System::kTermEvent), int(System::kLegsPass)})
+        if (found[r] && !(timed && r != System::kLegsPass)) {  // a time slice stays in its mode
           event = r;
           break;
         }
@@ -313,12 +315,12 @@ class HybridSimulator {
         flush_stats();
         return res;
       }
-      Mode after = mode_;  // hip lock: qd3 = 0 from now on (or the system's own lock reset)
-      after.locked = true;
-      Jacobian D_lock = Jacobian::Identity();
-      const State xa = lock_reset(x, sens ? &D_lock : nullptr);
-      res.lock_time = t;
-      if (end == SegmentEnd::kHipLock) {  // the segment ends at the lock, in the locked state
+      // the lock (the hip lock term's, a knee strike) or a term's own event: the declared reset
+      Mode after = mode_;
+      Jacobian D_event = Jacobian::Identity();
+      const State xa = event_reset(event, x, after, sens ? &D_event : nullptr);
+      (event == System::kHipLock ? res.lock_time : res.term_event_time) = t;
+      if (end == SegmentEnd::kHipLock && event == System::kHipLock) {  // the segment ends at the lock
         res.duration = t - t0;
         res.t_end = t;
         res.x_minus = x;
@@ -326,40 +328,36 @@ class HybridSimulator {
         res.x_plus = xa;
         res.mode_plus = after;
         if (sens) {
-          Jacobian D = D_lock;
-          if constexpr (!HasLockReset<System>::value) D(N - 1, N - 1) = 0.0;
           const EventGeometry e = event_geometry(event, t, x, mode_);
-          segment_time_derivatives(res, e, Phi, f0, D);
-          res.jacobian = D * terminal_projection(e) * Phi;
+          segment_time_derivatives(res, e, Phi, f0, D_event);
+          res.jacobian = D_event * terminal_projection(e) * Phi;
           res.has_jacobian = true;
         }
         mode_ = after;
         flush_stats();
         return res;
       }
-      if (sens) Phi = saltation(event_geometry(event, t, x, mode_), t, xa, after, D_lock) * Phi;
+      if (sens) Phi = saltation(event_geometry(event, t, x, mode_), t, xa, after, D_event) * Phi;
       mode_ = after;
       x = xa;
       restart = true;
     }
   }
 
-  // The lock's reset x+ = Delta(x-) and (D non-null) its Jacobian: the system's lock_reset<T> when it
-  // has one (D by automatic differentiation), else biped3d's hip lock, qd3 = 0 with D = I (qd3 is 0 at
-  // the guard already, the saltation's guard term removes its perturbation).
-  template <class S, class = void> struct HasLockReset : std::false_type {};
-  template <class S>
-  struct HasLockReset<S, std::void_t<decltype(std::declval<const S&>().template lock_reset<double>(
-                             std::declval<const State&>(), std::declval<const Mode&>()))>> : std::true_type {};
-  State lock_reset(const State& x, Jacobian* D) const {
-    if constexpr (HasLockReset<System>::value) {
-      if (D) *D = jacobian_of(sys_.template lock_reset<Jet>(seed(x), mode_));
-      return sys_.template lock_reset<double>(x, mode_);
-    } else {
-      State xa = x;
-      xa[N - 1] = 0.0;
-      return xa;
+  // An event's reset x+ = Delta(x-), mode+ (into `mode`) as the system declares it (event_reset<T>:
+  // the lock term's, a knee lock, a control term's own) and (D non-null) its Jacobian by automatic
+  // differentiation. (The hip lock's D has a 0 for qd3 where the identity would do: qd3 is 0 on the
+  // guard, and the saltation's guard term gives the same matrix either way.)
+  State event_reset(int root, const State& x, Mode& mode, Jacobian* D) const {
+    if (D) {
+      JetState xj = seed(x);
+      Mode m = mode;
+      sys_.template event_reset<Jet>(root, xj, m);
+      *D = jacobian_of(xj);
     }
+    State xa = x;
+    sys_.template event_reset<double>(root, xa, mode);
+    return xa;
   }
 
   bool finish_sensitivities(StepResult<N>& res, double t, const State& x, Jacobian& Phi) {
