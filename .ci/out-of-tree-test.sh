@@ -46,7 +46,8 @@ last = w['steps'][-1]
 mass, g, slope = 2 * 5.0 + 10.0, 9.81, 0.02
 gained = mass * g * last['step_length'] * math.sin(slope)
 assert abs(last['kinetic_energy_loss'] - gained) < 1e-8 * gained, (last['kinetic_energy_loss'], gained)
-rows = [r for r in csv.DictReader(line for line in open(sys.argv[2]) if not line.startswith('#'))]
+rows = [{c.split(' [')[0]: v for c, v in r.items()}  # columns named with their units: 'energy [J]'
+        for r in csv.DictReader(line for line in open(sys.argv[2]) if not line.startswith('#'))]
 drift = 0.0
 for k in range(20):
     e = [float(r['energy']) for r in rows if int(float(r['step'])) == k]
@@ -68,14 +69,20 @@ ke = 0.5 * qd @ M @ qd
 assert abs(j['kinetic_energy'] - ke) < 1e-12 * ke, (j['kinetic_energy'], ke)
 print('model: M symmetric positive definite, kinetic energy %.12f = qd\' M qd / 2' % ke)
 PY
-# impact at a heel strike (swing foot on the ground: q_swing = -q_stance): angular momentum about the
-# impact point kept, kinetic energy lost
-"$exe" impact "$config" --q=-0.2,0.2 --qd=1.1,0.4 --json >"$tmp/impact.json"
-/usr/bin/python3 - "$tmp/impact.json" <<'PY'
+# impact at the walk's last heel strike (its pre-impact state): angular momentum about the impact
+# point kept, kinetic energy lost, the post-impact state the walk's
+read -r q qd < <(/usr/bin/python3 -c "
+import json, sys
+x = json.load(open(sys.argv[1]))['steps'][-1]['x_minus']
+print('%.17g,%.17g %.17g,%.17g' % tuple(x))" "$tmp/walk.json")
+"$exe" impact "$config" --q="$q" --qd="$qd" --json >"$tmp/impact.json"
+/usr/bin/python3 - "$tmp/impact.json" "$tmp/walk.json" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
 L = j['angular_momentum_about_impact_point']
 assert j['model'] == 'rod_leg_walker' and j['valid'], j
+x_plus = json.load(open(sys.argv[2]))['steps'][-1]['x_plus']
+assert max(abs(a - b) for a, b in zip(j['q_plus'] + j['qd_plus'], x_plus)) < 1e-12, (j['q_plus'], x_plus)
 assert abs(L['after'] - L['before']) < 1e-12 * abs(L['before']), L
 assert j['kinetic_energy_after'] < j['kinetic_energy_before'], j
 print('impact: angular momentum about the impact point %.12f -> %.12f, kinetic energy %.6f -> %.6f J'
@@ -91,7 +98,7 @@ data = json.loads(re.search(r'<script type="application/json" id="stridemap-data
 assert data['report']['model'] == 'rod_leg_walker' and data['report']['verdict'] == 'stable', data['report']['model']
 cyc = data['cycle']
 assert cyc['ok'] and cyc['model'] == 'rod_leg_walker' and cyc['dimensions'] == 2, cyc.get('detail')
-cols = cyc['columns']
+cols = [c.split(' [')[0] for c in cyc['columns']]
 iq, istep = cols.index('q_stance'), cols.index('step')
 hip_err = max(abs(h[2] - f[2] - math.cos(r[iq])) for h, f, r in zip(cyc['bodies']['hip'], cyc['bodies']['stance_foot'], cyc['rows']))
 ends = [i for i in range(len(cyc['rows']) - 1) if cyc['rows'][i + 1][istep] != cyc['rows'][i][istep]] + [len(cyc['rows']) - 1]
