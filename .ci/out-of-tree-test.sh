@@ -3,7 +3,8 @@
 # a temporary prefix (no rebuild), configure and build examples/own_walker against it with
 # find_package(stridemap), and run `analyze` (a stable gait, exact and finite-difference multipliers
 # agreeing), `continue` (the branch's period doubling), `simulate`, `model`, `impact` and `report`
-# on its config, each output checked against the physics it must show.
+# on its config, each output checked against the physics it must show; then the example's walker
+# library in the Python module (examples/own_walker/test_load_walker.py).
 # Usage: .ci/out-of-tree-test.sh BUILD_DIR SOURCE_DIR (the ctest out_of_tree_walker; ~70 s, mostly the
 # example's one file, which includes the stride map's templates).
 set -euo pipefail
@@ -107,4 +108,12 @@ assert hip_err < 1e-12 and toe_err < 1e-8, (hip_err, toe_err)
 print('report: %d bytes, %d drawn samples over %.4f s; hip height = l cos(q_stance) to %.1e, toe on the ground '
       'at heel strike to %.1e m' % (len(html), len(cyc['t']), cyc['duration'], hip_err, toe_err))
 PY
+# the walker's library in the Python module (stridemap.load_walker; the module of this build)
+if [ -d "$build/python" ] && ls "$build"/python/stridemap*.so >/dev/null 2>&1; then
+  PYTHONPATH="$build/python" OWN_WALKER_LIBRARY="$tmp/b/librod_leg_walker.so" OWN_WALKER_CLI="$exe" \
+    OWN_WALKER_CONFIG="$config" /usr/bin/python3 -m pytest -q -p no:cacheprovider \
+    "$src/examples/own_walker/test_load_walker.py"
+else
+  echo "python: no stridemap module in $build/python, load_walker not tested"
+fi
 echo "out-of-tree walker: passed"

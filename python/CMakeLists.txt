@@ -1,8 +1,8 @@
 # The Python module `stridemap` (pybind11, Debian's pybind11-dev and python3-numpy), installed into
 # the Python path of Debian's /usr/bin/python3 under the install prefix (docs/python.md).
-pybind11_add_module(stridemap_python module.cpp config.cpp controller.cpp analysis.cpp sweeps.cpp convert.cpp)
+pybind11_add_module(stridemap_python module.cpp config.cpp controller.cpp analysis.cpp sweeps.cpp convert.cpp walkers.cpp)
 set_target_properties(stridemap_python PROPERTIES OUTPUT_NAME stridemap)
-target_link_libraries(stridemap_python PRIVATE stridemap glog::glog)
+target_link_libraries(stridemap_python PRIVATE stridemap glog::glog ${CMAKE_DL_LIBS})
 target_compile_definitions(stridemap_python PRIVATE STRIDEMAP_VERSION="${PROJECT_VERSION}")
 target_compile_options(stridemap_python PRIVATE -Wall -Wextra)
 # site-packages of the interpreter found (Debian: lib/python3.X/dist-packages, on /usr/bin/python3's

@@ -21,5 +21,6 @@ void bind_config(py::module_& m);    // Config, keys(): python/config.cpp
 void bind_controller(py::module_& m, py::class_<Config>& config);  // Config.set_controller: python/controller.cpp
 void bind_analysis(py::module_& m);  // ReturnMap, stride_map, jacobian, analyze, simulate, design: python/analysis.cpp
 void bind_sweeps(py::module_& m);    // continue_, stability_map, orbit_diagram, robustness: python/sweeps.cpp
+void bind_walkers(py::module_& m);   // load_walker: python/walkers.cpp
 
 }  // namespace stridemap::python

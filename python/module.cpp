@@ -39,4 +39,5 @@ PYBIND11_MODULE(stridemap, m) {
   stridemap::python::bind_config(m);
   stridemap::python::bind_analysis(m);
   stridemap::python::bind_sweeps(m);
+  stridemap::python::bind_walkers(m);
 }

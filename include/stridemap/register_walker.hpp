@@ -43,3 +43,11 @@ void register_walker() {
 
 }  // namespace stridemap
 
+// A walker library: a shared library (add_library(NAME MODULE ...), linked to stridemap::stridemap)
+// whose walkers the Python module loads, stridemap.load_walker("path/libNAME.so") (docs/python.md):
+//
+//     STRIDEMAP_WALKER_LIBRARY { stridemap::register_walker<stridemap::DerivedSystem<MyWalker>>(); }
+//
+// defines the entry point (kWalkerLibraryEntryPoint, scenario/runtime_models.hpp) load_walker calls.
+#define STRIDEMAP_WALKER_LIBRARY \
+  extern "C" __attribute__((visibility("default"))) void stridemap_register_walkers()

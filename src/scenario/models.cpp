@@ -40,6 +40,12 @@ void register_runtime_model(RuntimeModel model) {
   runtime_list().push_back(std::move(model));
 }
 
+std::vector<std::string> runtime_model_names() {
+  std::vector<std::string> names;
+  for (const RuntimeModel& m : runtime_list()) names.push_back(m.info.name);
+  return names;
+}
+
 const RuntimeModel* runtime_model(const std::string& type) {
   for (const RuntimeModel& m : runtime_list())
     if (m.info.name == type) return &m;

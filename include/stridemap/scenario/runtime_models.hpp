@@ -22,6 +22,11 @@ class ReturnMap;
 class DisturbedWalker;
 struct SystemCommands;
 
+// The C entry point of a walker library (a shared library built against stridemap that registers its
+// walkers; STRIDEMAP_WALKER_LIBRARY, stridemap/register_walker.hpp), which the Python module's
+// load_walker calls (python/walkers.cpp).
+inline constexpr const char* kWalkerLibraryEntryPoint = "stridemap_register_walkers";
+
 struct RuntimeModel {
   ModelInfo info;  // its traits and keys, as for a compile-time one (model_info_of below)
   std::function<std::unique_ptr<ReturnMap>(const Config&)> make_return_map;
@@ -35,6 +40,8 @@ struct RuntimeModel {
 // Adds a model (std::logic_error for a name already registered, or once the registry has been read:
 // register before anything reads a config).
 void register_runtime_model(RuntimeModel model);
+// The names of the models registered so far (without reading the registry, which fixes it).
+std::vector<std::string> runtime_model_names();
 // The runtime model of model.type `type`, or nullptr (a compile-time one, or none).
 const RuntimeModel* runtime_model(const std::string& type);
 // falls.* of a config (the scenario's FallLimits).
