@@ -11,13 +11,17 @@
 //   static System build(const Config&, FallLimits, SystemSetup&);  from a validated config
 //   void describe(q, qd, side, json&) const;    `stridemap model`: M, C, g, energies, toe, CoM
 //   void impact_report(q, qd, side, inverse, json&) const;  `stridemap impact`
+//   DrawnBodies drawn_bodies(q, side) const;    `stridemap report`'s drawing of the walker
 #pragma once
 
 #include <Eigen/Dense>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "stridemap/config/config.hpp"
 #include "stridemap/hybrid/events.hpp"
+#include "stridemap/model/walker_description.hpp"  // LimbPart
 
 namespace stridemap {
 
@@ -40,6 +44,56 @@ struct WalkerTraits {
   // The structural zero of a lock event inside every step (biped3d's hip lock; a knee lock).
   static std::string lock_structural_zero_explanation() {
     return "1 from the hip lock (qd3 = 0 is imposed, its pre-lock value is forgotten)";
+  }
+};
+
+// The points `stridemap report` draws the walker with (report/gait_animation.hpp): hip, pelvis end,
+// swing hip and swing toe, relative to the stance contact in the ground frame (x forward, y left,
+// z up; a planar walker's y is 0 and its pelvis and swing hip are its hip).
+// A planar walker also gives its drawing: segments with their part in the gait, and joints
+// (a description's drawing(), model/walker_description.hpp; biped3d is drawn by the page from its points).
+struct DrawnBodies {
+  Eigen::Vector3d hip = Eigen::Vector3d::Zero(), pelvis = Eigen::Vector3d::Zero(),
+                  swing_hip = Eigen::Vector3d::Zero(), toe = Eigen::Vector3d::Zero();
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> limbs;
+  std::vector<LimbPart> parts;  // one per limb
+  std::vector<Eigen::Vector3d> joints;
+};
+
+// The sink of a description's drawing: positions (x, z) of a planar description, (x, y, z) of a
+// spatial one, into DrawnBodies' ground frame.
+struct DrawingSink {
+  DrawnBodies& b;
+  template <class P>
+  static Eigen::Vector3d ground(const Eigen::MatrixBase<P>& p) {
+    if constexpr (P::RowsAtCompileTime == 2) {
+      return {p[0], 0.0, p[1]};
+    } else {
+      return p;
+    }
+  }
+  template <class P, class R>
+  void limb(const Eigen::MatrixBase<P>& from, const Eigen::MatrixBase<R>& to, LimbPart part) {
+    b.limbs.emplace_back(ground(from), ground(to));
+    b.parts.push_back(part);
+  }
+  template <class P>
+  void joint(const Eigen::MatrixBase<P>& p) {
+    b.joints.push_back(ground(p));
+  }
+};
+    } else {
+      return p;
+    }
+  }
+  template <int Dim>
+  void limb(const Eigen::Matrix<double, Dim, 1>& from, const Eigen::Matrix<double, Dim, 1>& to, LimbPart part) {
+    b.limbs.emplace_back(ground(from), ground(to));
+    b.parts.push_back(part);
+  }
+  template <int Dim>
+  void joint(const Eigen::Matrix<double, Dim, 1>& p) {
+    b.joints.push_back(ground(p));
   }
 };
 

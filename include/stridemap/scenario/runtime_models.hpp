@@ -20,6 +20,12 @@ namespace stridemap {
 
 class ReturnMap;
 class DisturbedWalker;
+struct SystemCommands;
+
+// The C entry point of a walker library (a shared library built against stridemap that registers its
+// walkers; STRIDEMAP_WALKER_LIBRARY, stridemap/register_walker.hpp), which the Python module's
+// load_walker calls (python/walkers.cpp).
+inline constexpr const char* kWalkerLibraryEntryPoint = "stridemap_register_walkers";
 
 struct RuntimeModel {
   ModelInfo info;  // its traits and keys, as for a compile-time one (model_info_of below)
@@ -27,16 +33,17 @@ struct RuntimeModel {
   std::function<std::unique_ptr<DisturbedWalker>(const Config&)> make_walker;
   // the system's build(): the initial state and mode (and the model's config checks)
   std::function<void(const Config&, const FallLimits&, SystemSetup&)> build;
+  // simulate, model, impact and report on its system (scenario/system_commands.hpp)
+  std::function<SystemCommands(const Scenario&)> commands;
 };
 
 // Adds a model (std::logic_error for a name already registered, or once the registry has been read:
 // register before anything reads a config).
 void register_runtime_model(RuntimeModel model);
+// The names of the models registered so far (without reading the registry, which fixes it).
+std::vector<std::string> runtime_model_names();
 // The runtime model of model.type `type`, or nullptr (a compile-time one, or none).
 const RuntimeModel* runtime_model(const std::string& type);
-// The scenario's system for the commands that visit it (simulate, model, impact, report): a runtime
-// model's is not in the library, a ConfigError naming model.type and the command says so.
-const AnySystem& compile_time_system(const Scenario& sc, const std::string& command);
 // falls.* of a config (the scenario's FallLimits).
 FallLimits fall_limits_from_config(const Config& c);
 
