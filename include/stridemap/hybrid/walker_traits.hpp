@@ -82,20 +82,6 @@ struct DrawingSink {
     b.joints.push_back(ground(p));
   }
 };
-    } else {
-      return p;
-    }
-  }
-  template <int Dim>
-  void limb(const Eigen::Matrix<double, Dim, 1>& from, const Eigen::Matrix<double, Dim, 1>& to, LimbPart part) {
-    b.limbs.emplace_back(ground(from), ground(to));
-    b.parts.push_back(part);
-  }
-  template <int Dim>
-  void joint(const Eigen::Matrix<double, Dim, 1>& p) {
-    b.joints.push_back(ground(p));
-  }
-};
 
 // What a system's build() sets besides the system itself.
 struct SystemSetup {
