@@ -1,6 +1,8 @@
 # The Python module `stridemap` (pybind11, Debian's pybind11-dev and python3-numpy), installed into
 # the Python path of Debian's /usr/bin/python3 under the install prefix (docs/python.md).
-pybind11_add_module(stridemap_python module.cpp config.cpp controller.cpp analysis.cpp sweeps.cpp convert.cpp walkers.cpp)
+# NO_EXTRAS: no link-time optimisation (its serial LTRANS link took 9 s against 1 s here, for bindings
+# that only call into the library, which is not LTO-compiled either) and no strip.
+pybind11_add_module(stridemap_python NO_EXTRAS module.cpp config.cpp controller.cpp analysis.cpp sweeps.cpp convert.cpp walkers.cpp)
 set_target_properties(stridemap_python PROPERTIES OUTPUT_NAME stridemap)
 target_link_libraries(stridemap_python PRIVATE stridemap glog::glog ${CMAKE_DL_LIBS})
 target_compile_definitions(stridemap_python PRIVATE STRIDEMAP_VERSION="${PROJECT_VERSION}")
