@@ -2,6 +2,7 @@
 // created, checked and locked before any computation; files are written through a mkstemp file in
 // the target folder (fsync, rename), never onto an input config; plot scripts run without a shell.
 // Every failure here is bad input (ConfigError, exit 2) naming the option or folder and the OS reason.
+#include <charconv>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/file.h>
@@ -326,16 +327,23 @@ std::string stamp_csv(const std::string& plain, const ColumnContext& columns) {
   return c + "# overrides: " + (overrides.empty() ? "none" : line(overrides)) + "\n" + csv;
 }
 
+// %.12g per value, as the stream's precision(12) printed them, by std::to_chars: a long walk's
+// trajectory is hundreds of thousands of rows, and the stream's formatting was most of simulate's time.
 std::string samples_csv(const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows) {
-  std::ostringstream o;
-  o.precision(12);
-  for (size_t i = 0; i < columns.size(); ++i) o << (i ? "," : "") << columns[i];
-  o << "\n";
+  std::string o;
+  for (size_t i = 0; i < columns.size(); ++i) o += (i ? "," : "") + columns[i];
+  o += "\n";
+  o.reserve(o.size() + rows.size() * (rows.empty() ? 0 : rows.front().size()) * 14);
+  char buf[32];
   for (const auto& row : rows) {
-    for (size_t i = 0; i < row.size(); ++i) o << (i ? "," : "") << row[i];
-    o << "\n";
+    for (size_t i = 0; i < row.size(); ++i) {
+      if (i) o += ',';
+      const auto r = std::to_chars(buf, buf + sizeof buf, row[i], std::chars_format::general, 12);
+      o.append(buf, r.ptr);
+    }
+    o += '\n';
   }
-  return o.str();
+  return o;
 }
 
 namespace {
