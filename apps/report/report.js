@@ -258,13 +258,20 @@
     // key figures of the gait
     const g = R.gait;
     right.append(el("h3", { text: "Gait" }));
-    right.append(table(["figure", "value"], [
+    // rows of a term only where the controller has it (the planar walkers have neither); a lock column
+    // where a step locks a joint (biped3d's hip lock, the kneed walker's knee strike)
+    const terms = new Set((cyc.torques || []).flatMap((c) => c.terms));
+    const figures = [
       ["step time", num(g.step_time_mean) + " " + timeUnit], ["stride time", num(g.stride_time) + " " + timeUnit],
       ["step length", num(g.step_length_mean) + " " + lengthUnit], ["speed", num(g.walking_speed) + " " + lengthUnit + "/" + timeUnit],
-      ["events per map", String(g.events_per_map)], ["energy-feedback denominator crossings", String(g.ef_denominator_crossings)]]));
+      ["events per map", String(g.events_per_map)]];
+    if (terms.has("energy_feedback")) figures.push(["energy-feedback denominator crossings", String(g.ef_denominator_crossings)]);
+    right.append(table(["figure", "value"], figures));
     right.append(el("h3", { text: "Steps of the map" }));
-    right.append(table(["side", "duration [" + timeUnit + "]", "length [" + lengthUnit + "]", "hip lock at [" + timeUnit + "]"],
-      g.steps.map((x) => [x.side, num(x.duration), num(x.step_length), x.hip_lock_time >= 0 ? num(x.hip_lock_time) : "none"])));
+    const locks = g.steps.some((x) => x.hip_lock_time >= 0) || terms.has("hip_lock");
+    const lockName = is3d ? "hip lock at" : "joint lock at";  // planar: the declared locking joint (a knee strike)
+    right.append(table(["side", "duration [" + timeUnit + "]", "length [" + lengthUnit + "]"].concat(locks ? [lockName + " [" + timeUnit + "]"] : []),
+      g.steps.map((x) => [x.side, num(x.duration), num(x.step_length)].concat(locks ? [x.hip_lock_time >= 0 ? num(x.hip_lock_time) : "none"] : []))));
 
     const ctx = canvas.getContext("2d"); ctx.scale(dpr, dpr);
     const T = cyc.duration, t = cyc.t, B = cyc.bodies, sl = cyc.slope;
