@@ -6,7 +6,8 @@ Draws each DIR/curve.json in its two parameters (axis labels with the keys' unit
 where the normal-form coefficient says supercritical, dashed where subcritical, dotted where it is
 degenerate or not computed; codimension-two points marked and named (uncertain ones with a '?').
 --x KEY puts that parameter on the horizontal axis (default: the first curve's first parameter).
-Writes DIR/curve.png and curve.svg (the first DIR), or --out FILE.png (and .svg).
+Writes DIR/curve.png, curve.svg and curve.labels.json (the first DIR), or --out FILE.png (and .svg,
+.labels.json); the legend beside the axes.
 """
 import json
 import os
@@ -17,10 +18,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from figstyle import CODIM2  # noqa: E402  (marker, short name, full name of each codimension-two point)
+# the shared style: the codimension-two points' markers and names, the bifurcations' colours and names
+# (colour-blind safe), a legend beside the axes, and save() with its labels.json (tests/plots_test.sh)
+from figstyle import BIFURCATION, CODIM2, outside_legend, save  # noqa: E402
 
-COLOR = {"fold": "tab:green", "period_doubling": "red", "neimark_sacker": "purple"}
-NAME = {"fold": "fold", "period_doubling": "period doubling", "neimark_sacker": "Neimark-Sacker"}
+COLOR = {k: BIFURCATION[k]["color"] for k in ("fold", "period_doubling", "neimark_sacker")}
+NAME = {k: BIFURCATION[k]["label"] for k in ("fold", "period_doubling", "neimark_sacker")}
 
 
 def label(key, units):
@@ -110,12 +113,10 @@ def main(argv):
     ax.set_title(f"{NAME.get(curves[0]['type'], '')} curve{'s' if len(curves) > 1 else ''} of "
                  f"{os.path.basename(curves[0].get('config', ''))} ({model})", fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
+    if drawn - {None}:
+        outside_legend(ax)
     png = out or os.path.join(dirs[0], "curve.png")
-    fig.savefig(png, dpi=130)
-    fig.savefig(os.path.splitext(png)[0] + ".svg")
-    print(f"wrote {png}")
+    print(f"wrote {save(fig, os.path.splitext(png)[0])}")
     return 0
 
 

@@ -65,7 +65,7 @@ run "$bin" curve "$src/data/compass_gait.yaml" --bifurcation period_doubling --p
 figs="sim/trajectory_phase sim/trajectory_torques sim/trajectory_energy anc/report_multipliers cont/branch
       cont/multipliers orbit/orbit_diagram smap/stability_map smapc2/stability_map an/report_multipliers an/trajectory_phase
       an/trajectory_torques an/trajectory_energy simp/trajectory_phase simp/trajectory_energy rob/push_limit
-      rob/survival rob/recovery rob/gsn rob/push_map an/paper_fig4 an/paper_fig6 p2/paper_fig2"
+      rob/survival rob/recovery rob/gsn rob/push_map an/paper_fig4 an/paper_fig6 p2/paper_fig2 curve/curve"
 for f in $figs; do
   [ -s "$tmp/$f.png" ] && [ -s "$tmp/$f.svg" ] && [ -s "$tmp/$f.labels.json" ] && ok || bad "missing $f.png/.svg/.labels.json"
 done
