@@ -3,8 +3,9 @@
 # a temporary prefix (no rebuild), configure and build examples/own_walker against it with
 # find_package(stridemap), and run `analyze` (a stable gait, exact and finite-difference multipliers
 # agreeing), `continue` (the branch's period doubling), `simulate`, `model`, `impact` and `report`
-# on its config, each output checked against the physics it must show; then the example's walker
-# library in the Python module (examples/own_walker/test_load_walker.py).
+# on its config, each output checked against the physics it must show; robustness and stability-map,
+# also under mpirun; then the example's walker library in the Python module
+# (examples/own_walker/test_load_walker.py).
 # Usage: .ci/out-of-tree-test.sh BUILD_DIR SOURCE_DIR (the ctest out_of_tree_walker; ~70 s, mostly the
 # example's one file, which includes the stride map's templates).
 set -euo pipefail
@@ -108,6 +109,17 @@ assert hip_err < 1e-12 and toe_err < 1e-8, (hip_err, toe_err)
 print('report: %d bytes, %d drawn samples over %.4f s; hip height = l cos(q_stance) to %.1e, toe on the ground '
       'at heel strike to %.1e m' % (len(html), len(cyc['t']), cyc['duration'], hip_err, toe_err))
 PY
+# robustness and stability-map on the user's walker, and under mpirun (the program finds the installed
+# MPI module through the RUNPATH stridemapConfig.cmake gives it): the same cells from 2 ranks as from 1
+"$exe" robustness "$config" --measure basin --threads 1 --out "$tmp/basin1" >/dev/null
+"$exe" stability-map "$config" --x ground.slope:0.01:0.04:4 --y model.rod_mass:2:8:3 --out "$tmp/smap" >/dev/null
+test -s "$tmp/basin1/basin.csv" && test -s "$tmp/smap/stability_map.csv"
+if command -v mpirun >/dev/null && ls "$tmp/prefix"/lib*/libstridemap_mpi.so >/dev/null 2>&1; then
+  mpirun --allow-run-as-root --oversubscribe -n 2 "$exe" robustness "$config" --measure basin --threads 1 \
+    --out "$tmp/basin2" >/dev/null
+  cmp <(grep -v '^#' "$tmp/basin1/basin.csv") <(grep -v '^#' "$tmp/basin2/basin.csv")
+  echo "mpirun -n 2: the user's walker's basin equals the 1-rank run's, byte for byte"
+fi
 # the walker's library in the Python module (stridemap.load_walker; the module of this build)
 if [ -d "$build/python" ] && ls "$build"/python/stridemap*.so >/dev/null 2>&1; then
   PYTHONPATH="$build/python" OWN_WALKER_LIBRARY="$tmp/b/librod_leg_walker.so" OWN_WALKER_CLI="$exe" \

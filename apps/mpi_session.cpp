@@ -37,10 +37,13 @@ std::string executable_dir() {
   return p.substr(0, p.rfind('/') + 1);
 }
 
-// The module: next to the executable (build tree), else in the install's libdir relative to bindir.
+// The module: next to the executable (build tree), else in the install's libdir relative to bindir,
+// else by the dynamic loader's search (the program's RUNPATH: a user's program built against an
+// installed stridemap gets the install's libdir there from stridemapConfig.cmake; LD_LIBRARY_PATH).
 void* open_module(std::string& tried) {
   const std::string dir = executable_dir();
-  for (const std::string& p : {dir + "libstridemap_mpi.so", dir + STRIDEMAP_MPI_FROM_BIN "/libstridemap_mpi.so"}) {
+  for (const std::string& p : {dir + "libstridemap_mpi.so", dir + STRIDEMAP_MPI_FROM_BIN "/libstridemap_mpi.so",
+                               std::string("libstridemap_mpi.so")}) {
     // RTLD_GLOBAL: OpenMPI's own plugins (dlopened by MPI_Init) resolve symbols of libmpi
     if (void* h = dlopen(p.c_str(), RTLD_NOW | RTLD_GLOBAL)) return h;
     tried += (tried.empty() ? "" : ", ") + p + " (" + dlerror() + ")";
