@@ -34,6 +34,9 @@ print('analyze: rod_leg_walker', r['verdict'], 'spectral radius', r['spectral_ra
 grep -q "branch of period-1 points in ground.slope" "$tmp/continue.txt" &&
   grep -q "period_doubling" "$tmp/continue.txt" || { cat "$tmp/continue.txt"; exit 1; }
 test -s "$tmp/branch/branch.csv"
+# --plot of the user's program: the scripts of the install it was built against (cli.hpp's run_cli)
+"$exe" continue "$config" --param ground.slope --to 0.03 --out "$tmp/branch_plot" --plot >/dev/null
+test -s "$tmp/branch_plot/branch.png"
 grep -E "stable|period_doubling" "$tmp/continue.txt"
 # simulate: 20 steps of the passive gait; on the cycle each step's impact loses what gravity gave over
 # the step, kinetic_energy_loss = (2 m + m_h) g L sin(slope) with L its step length, and the energy is

@@ -43,6 +43,9 @@ CLI::Validator finite_in(double lo, double hi);
 // Largest --threads accepted (0 means all cores); each command caps it at its work items.
 constexpr int kMaxThreads = 1024;
 
+// The plot scripts of the stridemap install a user's program was built against (run_cli_installed).
+void set_installed_analysis_dir(const std::string& dir);
+
 // An input file (a config) that no output may replace; load_config registers each config it reads.
 void register_input(const std::string& path);
 // Creates DIR (and parents) and checks it is writable; with `lock`, holds DIR/.stridemap.lock (flock)

@@ -384,9 +384,17 @@ std::string find_python() {
   return {};
 }
 
+std::string& installed_analysis_dir() {
+  static std::string dir;  // set once by run_cli_installed, before any command runs
+  return dir;
+}
+
 // The folder of the plot scripts: DATADIR/stridemap/analysis beside an installed command (found from
-// /proc/self/exe), else the source tree's (a command run from its build folder).
+// /proc/self/exe), else that of the install a user's program was built against, else the source
+// tree's (a command run from its build folder).
 std::string analysis_dir(const std::string& script) {
+  const std::string& built_against = installed_analysis_dir();
+  if (!built_against.empty() && access((built_against + "/" + script).c_str(), R_OK) == 0) return built_against;
   char exe[4096];
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
   if (n > 0) {
@@ -398,6 +406,8 @@ std::string analysis_dir(const std::string& script) {
 }
 
 }  // namespace
+
+void set_installed_analysis_dir(const std::string& dir) { installed_analysis_dir() = dir; }
 
 void plot_with_script(const std::string& script, const std::string& dir, bool json_stdout,
                       const std::vector<std::string>& extra) {

@@ -15,8 +15,9 @@
 
 namespace stridemap {
 
-int run_cli(int argc, char** argv) {
+int run_cli_installed(int argc, char** argv, const char* installed_datadir) {
   using namespace stridemap::cli;
+  if (installed_datadir) set_installed_analysis_dir(std::string(installed_datadir) + "/stridemap/analysis");
   // Ceres logs through glog; its messages duplicate our labelled outcomes.
   if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging(argv[0]);
   FLAGS_minloglevel = 3;
