@@ -265,11 +265,12 @@ FunctionMap2 delayed_logistic() {
 struct NormalFormMap {
   Eigen::Matrix2d T = (Eigen::Matrix2d() << 1.0, 0.5, 0.2, 1.3).finished();
   std::function<double(double)> theta;
+  std::function<double(double)> re_c = [](double p2) { return p2 - 0.3; };  // Re c
   Eigen::Vector2d x0(const Vector2d& p) const { return Eigen::Vector2d(p[0], 0.5 * p[0] * p[1]); }
   // g(z) and its Wirtinger derivatives g_z, g_zbar
   void g(std::complex<double> z, const Vector2d& p, std::complex<double>* v, std::complex<double>* gz,
          std::complex<double>* gzb) const {
-    const std::complex<double> c(p[1] - 0.3, 0.4), e(-0.5, 0.1), rot = std::polar(1.0, theta(p[1]));
+    const std::complex<double> c(re_c(p[1]), 0.4), e(-0.5, 0.1), rot = std::polar(1.0, theta(p[1]));
     const double beta = p[0] - p[1] * p[1], r2 = std::norm(z);
     *v = rot * z * (1.0 + beta + c * r2 + e * r2 * r2);
     *gz = rot * (1.0 + beta + 2.0 * c * r2 + 3.0 * e * r2 * r2);
@@ -396,6 +397,34 @@ TEST(NeimarkSackerCurve, NormalFormMapChencinerAndResonancesAtTheirClosedForms) 
     for (const auto& mu : q->at.multipliers) EXPECT_NEAR(std::abs(std::arg(mu)), r.theta, 1e-7) << r.type;
   }
   EXPECT_EQ(c.codim2.size(), 3u);  // nothing else: no real multiplier, no second pair
+}
+
+// d changing sign by a jump (Re c = -0.2 below p2 = 0.3, +0.2 above: as a hybrid map's third derivatives
+// jump where an event moves inside the difference step) is located but labelled uncertain, a jump and
+// not a zero; the true zero crossing of the test above carries no such note.
+TEST(NeimarkSackerCurve, ACoefficientThatJumpsInSignIsNotAChencinerPoint) {
+  NormalFormMap m;
+  m.theta = [](double p2) { return 1.0 + 0.5 * p2 + p2 * p2; };
+  m.re_c = [](double p2) { return p2 < 0.3 ? -0.2 : 0.2; };
+  FunctionMap2 F = m.family();
+  CurveOptions o;
+  o.p_min = Vector2d(-10.0, -0.2);
+  o.p_max = Vector2d(10.0, 0.5);
+  o.ds = 0.05;
+  const Vector2d p0(0.1 * 0.1 + 0.003, 0.1);
+  const TwoParameterCurve c = continue_bifurcation_curve(F, NormalFormType::kNeimarkSacker, VectorXd(m.x0(p0)), p0, o);
+  const Codim2Point* ch = find(c, "chenciner");
+  ASSERT_NE(ch, nullptr);
+  EXPECT_NEAR(ch->at.p[1], 0.3, 1e-6);
+  EXPECT_NE(ch->note.find("jump"), std::string::npos) << ch->note;
+
+  NormalFormMap smooth;
+  smooth.theta = m.theta;
+  FunctionMap2 Fs = smooth.family();
+  const TwoParameterCurve cs = continue_bifurcation_curve(Fs, NormalFormType::kNeimarkSacker, VectorXd(smooth.x0(p0)), p0, o);
+  const Codim2Point* genuine_point = find(cs, "chenciner");
+  ASSERT_NE(genuine_point, nullptr);
+  EXPECT_TRUE(genuine_point->note.empty()) << genuine_point->note;
 }
 
 TEST(NeimarkSackerCurve, LyapunovCoefficientIsContinuousThroughTheStrongResonanceInThreeDimensions) {

@@ -386,7 +386,7 @@ bool genuine(const Curve& C, const std::string& type, const CurvePoint& q) {
 
 // Illinois (regula falsi) on the test function k in the arclength from the point za along t. A test
 // that changes sign through a pole (the Lyapunov coefficient at a 1:3 resonance) is not a root: the
-// located value must be smaller than at both ends of the bracket.
+// located value must not exceed both ends of the bracket. One that jumps is located and labelled.
 bool locate(Curve& C, const VectorXd& za, const VectorXd& t, double s_hi, size_t k, double fa, double fb,
             const CurveOptions& o, Codim2Point* out) {
   double lo = 0.0, hi = s_hi, flo = fa, fhi = fb, f_best = NAN;
@@ -418,9 +418,17 @@ bool locate(Curve& C, const VectorXd& za, const VectorXd& t, double s_hi, size_t
     }
     if (fs == 0.0) break;
   }
-  if (z_best.size() == 0 || !(std::abs(f_best) <= std::min(std::abs(fa), std::abs(fb)))) return false;
+  // through a pole the value grows far beyond both ends of the bracket; through a jump it stays at
+  // their size (to the coefficient's own accuracy, hence the margin)
+  if (z_best.size() == 0 || !(std::abs(f_best) <= 2.0 * std::max(std::abs(fa), std::abs(fb)))) return false;
   out->at = make_point(C, z_best, o.normal_forms);
   out->accuracy = hi - lo;
+  // A coefficient that changes sign by a jump, not through zero (still a tenth of its size on both
+  // sides where the bracket has closed): a discontinuity of the map's higher derivatives (an event
+  // inside the difference step), not a codimension-two point (the 3D gait's d at its 1:4 resonance).
+  if (k >= multiplier_tests(C) && out->note.empty() && std::abs(f_best) > 0.1 * std::min(std::abs(fa), std::abs(fb)))
+    out->note = "uncertain: the coefficient changes sign by a jump (" + std::to_string(fa) + " to " + std::to_string(fb) +
+                ", still " + std::to_string(f_best) + " where located), not through zero";
   return true;
 }
 
