@@ -18,6 +18,7 @@
 
 #include "stridemap/control/controller.hpp"  // acting_terms_by_channel
 #include "stridemap/hybrid/walk.hpp"
+#include "stridemap/report/eigen_json.hpp"
 #include "stridemap/report/walk_report.hpp"
 #include "stridemap/scenario/runtime_models.hpp"
 
@@ -26,7 +27,6 @@ namespace stridemap {
 // One step of a walk as summary.json's "steps" entry (report/walk_report.hpp).
 template <int N>
 nlohmann::json step_json(const StepResult<N>& s, long index) {
-  const auto vec = [](const Eigen::Matrix<double, N, 1>& v) { return std::vector<double>(v.data(), v.data() + N); };
   nlohmann::json j;
   j["step"] = index;
   j["outcome"] = outcome_name(s.outcome);
@@ -37,11 +37,11 @@ nlohmann::json step_json(const StepResult<N>& s, long index) {
   j["lock_time"] = s.lock_time;
   j["legs_pass_time"] = s.arm_time;
   j["ef_denominator_crossings"] = s.counter_crossings;
-  j["x_start"] = vec(s.x_start);
-  j["x_minus"] = vec(s.x_minus);
+  j["x_start"] = vector_json(s.x_start);
+  j["x_minus"] = vector_json(s.x_minus);
   if (s.outcome == Outcome::kWalking) {
-    j["x_plus"] = vec(s.x_plus);
-    j["impulse"] = std::vector<double>(s.impulse.data(), s.impulse.data() + s.impulse.size());
+    j["x_plus"] = vector_json(s.x_plus);
+    j["impulse"] = vector_json(s.impulse);
     j["kinetic_energy_loss"] = s.kinetic_energy_loss;
   }
   j["rhs_evaluations"] = s.stats.rhs_evals;
