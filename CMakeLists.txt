@@ -7,7 +7,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)  # a launcher given by hand wins
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
@@ -50,6 +50,9 @@ add_library(stridemap
   src/hybrid/cvodes_integrator.cpp
   src/hybrid/biped3d_system.cpp
   src/hybrid/planar_systems.cpp
+  src/hybrid/registered_simulators_biped3d.cpp
+  src/hybrid/registered_simulators_planar.cpp
+  src/hybrid/registered_simulators_derived.cpp
   src/config/registry.cpp
   src/config/config.cpp
   src/config/keys.cpp

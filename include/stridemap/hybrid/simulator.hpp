@@ -89,16 +89,7 @@ class HybridSimulator {
   using Jet = ceres::Jet<double, N>;
   using JetState = Eigen::Matrix<Jet, N, 1>;
 
-  HybridSimulator(const System& system, const IntegratorOptions& opt) : sys_(system), opt_(opt) {
-    System::root_directions(dirs_);
-    if (opt.method == IntegratorMethod::kERK) {
-      integ_ = std::make_unique<ArkodeErkIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, opt);
-    } else if (opt.method == IntegratorMethod::kAdamsInline) {
-      integ_ = std::make_unique<AdamsIntegrator<N, System::kRoots>>(&inline_rhs_cb, &inline_root_cb, dirs_, this, opt);
-    } else {
-      cvodes_ = std::make_unique<CvodesIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, opt);
-    }
-  }
+  HybridSimulator(const System& system, const IntegratorOptions& opt);
   const System& system() const { return sys_; }
   System& system() { return sys_; }
   const IntegratorOptions& options() const { return opt_; }
@@ -144,205 +135,13 @@ class HybridSimulator {
     return J;
   }
   // Jacobian of the closed-loop vector field at (t, x) in a mode (automatic differentiation).
-  Jacobian field_jacobian(double t, const State& x, const Mode& m) const {
-    JetState xd;
-    sys_.template rhs<Jet>(t, seed(x), m, xd);
-    return jacobian_of(xd);
-  }
-  State field(double t, const State& x, const Mode& m) const {
-    State xd;
-    sys_.template rhs<double>(t, x, m, xd);
-    return xd;
-  }
+  Jacobian field_jacobian(double t, const State& x, const Mode& m) const;
+  State field(double t, const State& x, const Mode& m) const;
 
  private:
   // The integration loop shared by step() and segment().
   StepResult<N> run(const State& x0, const Mode& m0, double t0, SegmentEnd end, double duration, bool sens,
-                    TrajectoryRecorder* rec, const StepDisturbance* dist) {
-    StepResult<N> res;
-    res.x_start = x0;
-    res.mode_start = m0;
-    res.t_start = t0;
-    SystemRestore restore(*this);
-    if (dist && dist->changes_system()) restore.change(*dist);
-    bool push_pending = dist && dist->push;
-    if (push_pending && sens) throw std::logic_error("HybridSimulator: no Jacobian for a pushed step");
-    const bool inline_sens = sens && opt_.method == IntegratorMethod::kAdamsInline && opt_.inline_sensitivities;
-    if (inline_sens && !sens_integ_)
-      sens_integ_ = std::make_unique<AdamsIntegrator<N, System::kRoots, true>>(
-          &inline_rhs_cb, &inline_root_cb, dirs_, this, opt_, &inline_jac_cb, opt_.sensitivity_error_control);
-    if ((sens && !inline_sens) || !integ_) {
-      // sensitivities (and the Adams/BDF methods) come from CVODES; with ERK it is created on demand
-      if (!cvodes_) {
-        IntegratorOptions o = opt_;
-        o.method = IntegratorMethod::kAdams;
-        cvodes_ = std::make_unique<CvodesIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, o);
-      }
-      if (sens) cvodes_->enable_sensitivities(&sens_cb);
-      cvodes_->set_sensitivities_active(sens);
-    }
-    ModeIntegrator* integ = inline_sens           ? static_cast<ModeIntegrator*>(sens_integ_.get())
-                            : (sens || !integ_) ? static_cast<ModeIntegrator*>(cvodes_.get())
-                                                : integ_.get();
-    current_ = integ;
-    stats_ = &res.stats;
-    first_segment_ = true;
-    Jacobian Phi = Jacobian::Identity();
-    State x = x0;
-    if (dist && dist->frame_rotation != 0.0) System::rotate_frame(x, dist->frame_rotation);
-    mode_ = m0;
-    double t = t0;
-    const bool timed = end == SegmentEnd::kDuration;
-    const double t_max = timed ? t0 + duration : sys_.falls().max_step_time;
-    const bool segment = end != SegmentEnd::kStep;
-    State f0 = State::Zero();
-    if (segment && sens) f0 = field(t0, x0, m0);
-    if (push_pending && dist->push_time <= 0.0) {
-      apply_push(x, dist->push_impulse);
-      push_pending = false;
-      res.push_applied = true;
-    }
-    if (rec) start_recording(*rec);
-    bool restart = true;
-    double next_sample = t0;
-    while (true) {
-      if (restart) {
-        flush_stats();
-        if (!integ->reinit(t, x.data(), sens ? Phi.data() : nullptr))
-          return fail(res, Outcome::kIntegratorError, integ->last_error(), t, x);
-        restart = false;
-      }
-      if (rec && next_sample <= t + 1e-15) {
-        record(*rec, t, x);
-        next_sample = t + rec->dt;
-      }
-      double tout = rec ? std::min(next_sample, t_max) : t_max;
-      if (push_pending && dist->push_time < tout) tout = dist->push_time;
-      double tr;
-      const auto status = integ->advance(tout, tr, x.data());
-      if (status == ModeIntegrator::Status::kError)
-        return fail(res, Outcome::kIntegratorError, integ->last_error(), tr, x);
-      if (!x.allFinite()) return fail(res, Outcome::kNonFinite, "state is not finite", tr, x);
-      t = tr;
-      if (status == ModeIntegrator::Status::kReachedTime) {
-        if (push_pending && t >= dist->push_time) {  // the push: new rates, a new mode segment
-          if (rec) record(*rec, t, x);
-          apply_push(x, dist->push_impulse);
-          push_pending = false;
-          res.push_applied = true;
-          restart = true;
-          continue;
-        }
-        if (timed && t >= t_max) {  // a time slice ends: same mode, no reset
-          res.duration = t - t0;
-          res.t_end = t;
-          res.x_minus = res.x_plus = x;
-          res.mode_minus = res.mode_plus = mode_;
-          if (sens) {
-            if (!finish_sensitivities(res, t, x, Phi)) return res;
-            res.jacobian = Phi;
-            res.dx_dt0 = field(t, x, mode_) - Phi * f0;
-            res.dt_dx0.setZero();
-            res.dt_dt0 = 1.0;
-            res.has_jacobian = true;
-          }
-          flush_stats();
-          return res;
-        }
-        if (t >= t_max * (1.0 - 1e-14))
-          return fail(res, Outcome::kNoHeelStrike, "no heel strike within falls.max_step_time", t, x);
-        continue;  // a sampling time
-      }
-      // A root: take the most significant event (falls first, then heel strike, lock, a term's
-      // event, arming).
-      const int* found = integ->roots_found();
-      if (rec) record(*rec, t, x);
-      if (found[System::kHipLow]) return fail(res, Outcome::kHipTooLow, "hip below falls.min_hip_height", t, x);
-      if (found[System::kRollLimit]) return fail(res, Outcome::kRollLimit, "|q1| beyond falls.max_roll", t, x);
-      int event = -1;
-      for (int r : {int(System::kHeelStrike), int(System::kHipLock), int(System::kTermEvent), int(System::kLegsPass)})
-        if (found[r] && !(timed && r != System::kLegsPass)) {  // a time slice stays in its mode
-          event = r;
-          break;
-        }
-      if (found[System::kCounter]) ++res.counter_crossings;
-      if (event < 0) continue;  // only the counter (energy-feedback denominator) crossed: the field is smooth
-      ++res.events;
-      if (event == System::kLegsPass) {
-        // Arming changes event functions only, not the vector field: no saltation (S = I) and no
-        // restart. After a root return CVODES re-evaluates every event function at the root before
-        // going on (cvRcheck2), so the new definition is picked up consistently; a function that is
-        // exactly zero there is masked until it moves away from zero.
-        mode_.armed = true;
-        res.arm_time = t;
-        continue;
-      }
-      if ((end == SegmentEnd::kHipLock && event == System::kHeelStrike) ||
-          (end == SegmentEnd::kHeelStrike && event == System::kHipLock))
-        return fail(res, Outcome::kModeSequence,
-                    event == System::kHeelStrike ? "heel strike before the hip lock that ends the segment"
-                                                 : "hip lock before the heel strike that ends the segment",
-                    t, x);
-      if (sens) {
-        if (!finish_sensitivities(res, t, x, Phi)) return res;
-      }
-      if (event == System::kHeelStrike) {
-        const auto imp = sys_.impact(x, mode_);
-        res.duration = t - t0;
-        res.t_end = t;
-        res.x_minus = x;
-        res.mode_minus = mode_;
-        res.x_plus = imp.x_plus;
-        res.mode_plus = imp.mode_plus;
-        res.impulse = imp.impulse;
-        res.step_length = imp.step_length;
-        res.kinetic_energy_loss = imp.kinetic_energy_loss;
-        if (!imp.valid) return fail(res, Outcome::kInvalidImpact, imp.invalid_reason, t, x);
-        if (sens) {
-          const JetState xj = seed(x);
-          const JetState xpj = sys_.template reset<Jet>(xj, mode_);
-          const Jacobian D = jacobian_of(xpj);
-          const EventGeometry e = event_geometry(event, t, x, mode_);
-          if (segment) segment_time_derivatives(res, e, Phi, f0, D);
-          Phi = D * terminal_projection(e) * Phi;
-          res.jacobian = Phi;
-          res.has_jacobian = true;
-        }
-        if (rec) {
-          rec->time_offset += t;
-          rec->step_index += 1;
-        }
-        flush_stats();
-        return res;
-      }
-      // the lock (the hip lock term's, a knee strike) or a term's own event: the declared reset
-      Mode after = mode_;
-      Jacobian D_event = Jacobian::Identity();
-      const State xa = event_reset(event, x, after, sens ? &D_event : nullptr);
-      (event == System::kHipLock ? res.lock_time : res.term_event_time) = t;
-      if (end == SegmentEnd::kHipLock && event == System::kHipLock) {  // the segment ends at the lock
-        res.duration = t - t0;
-        res.t_end = t;
-        res.x_minus = x;
-        res.mode_minus = mode_;
-        res.x_plus = xa;
-        res.mode_plus = after;
-        if (sens) {
-          const EventGeometry e = event_geometry(event, t, x, mode_);
-          segment_time_derivatives(res, e, Phi, f0, D_event);
-          res.jacobian = D_event * terminal_projection(e) * Phi;
-          res.has_jacobian = true;
-        }
-        mode_ = after;
-        flush_stats();
-        return res;
-      }
-      if (sens) Phi = saltation(event_geometry(event, t, x, mode_), t, xa, after, D_event) * Phi;
-      mode_ = after;
-      x = xa;
-      restart = true;
-    }
-  }
+                    TrajectoryRecorder* rec, const StepDisturbance* dist);
 
   // An event's reset x+ = Delta(x-), mode+ (into `mode`) as the system declares it (event_reset<T>:
   // the lock term's, a knee lock, a control term's own) and (D non-null) its Jacobian by automatic
@@ -498,12 +297,232 @@ class HybridSimulator {
   IntegratorOptions opt_;
   int dirs_[System::kRoots];
   Mode mode_;
-  std::unique_ptr<ModeIntegrator> integ_;     // ERK or inline Adams, when chosen
-  std::unique_ptr<AdamsIntegrator<N, System::kRoots, true>> sens_integ_;  // inline Adams with sensitivities
-  std::unique_ptr<CvodesIntegrator> cvodes_;  // Adams/BDF, and every Jacobian
+  std::unique_ptr<ModeIntegrator> integ_;       // ERK or inline Adams, when chosen
+  std::unique_ptr<ModeIntegrator> sens_integ_;  // inline Adams with sensitivities (made in run())
+  std::unique_ptr<CvodesIntegrator> cvodes_;    // Adams/BDF, and every Jacobian
   ModeIntegrator* current_ = nullptr;
   IntegratorStats* stats_ = nullptr;
   bool first_segment_ = true;
 };
+
+// The members below are defined out of the class, so that a translation unit which sees an explicit
+// instantiation declaration (the registered walkers', scenario/models.hpp) does not instantiate them:
+// each registered system's simulator is compiled once, in src/hybrid/registered_simulators_*.cpp.
+template <class System>
+HybridSimulator<System>::HybridSimulator(const System& system, const IntegratorOptions& opt)
+    : sys_(system), opt_(opt) {
+  System::root_directions(dirs_);
+  if (opt.method == IntegratorMethod::kERK) {
+    integ_ = std::make_unique<ArkodeErkIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, opt);
+  } else if (opt.method == IntegratorMethod::kAdamsInline) {
+    integ_ = std::make_unique<AdamsIntegrator<N, System::kRoots>>(&inline_rhs_cb, &inline_root_cb, dirs_, this, opt);
+  } else {
+    cvodes_ = std::make_unique<CvodesIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, opt);
+  }
+}
+
+template <class System>
+typename HybridSimulator<System>::Jacobian HybridSimulator<System>::field_jacobian(double t, const State& x,
+                                                                                const Mode& m) const {
+  JetState xd;
+  sys_.template rhs<Jet>(t, seed(x), m, xd);
+  return jacobian_of(xd);
+}
+
+template <class System>
+typename HybridSimulator<System>::State HybridSimulator<System>::field(double t, const State& x,
+                                                                      const Mode& m) const {
+  State xd;
+  sys_.template rhs<double>(t, x, m, xd);
+  return xd;
+}
+
+template <class System>
+auto HybridSimulator<System>::run(const State& x0, const Mode& m0, double t0, SegmentEnd end, double duration,
+                                  bool sens, TrajectoryRecorder* rec, const StepDisturbance* dist) -> StepResult<N> {
+  StepResult<N> res;
+  res.x_start = x0;
+  res.mode_start = m0;
+  res.t_start = t0;
+  SystemRestore restore(*this);
+  if (dist && dist->changes_system()) restore.change(*dist);
+  bool push_pending = dist && dist->push;
+  if (push_pending && sens) throw std::logic_error("HybridSimulator: no Jacobian for a pushed step");
+  const bool inline_sens = sens && opt_.method == IntegratorMethod::kAdamsInline && opt_.inline_sensitivities;
+  if (inline_sens && !sens_integ_)
+    sens_integ_ = std::make_unique<AdamsIntegrator<N, System::kRoots, true>>(
+        &inline_rhs_cb, &inline_root_cb, dirs_, this, opt_, &inline_jac_cb, opt_.sensitivity_error_control);
+  if ((sens && !inline_sens) || !integ_) {
+    // sensitivities (and the Adams/BDF methods) come from CVODES; with ERK it is created on demand
+    if (!cvodes_) {
+      IntegratorOptions o = opt_;
+      o.method = IntegratorMethod::kAdams;
+      cvodes_ = std::make_unique<CvodesIntegrator>(N, System::kRoots, &rhs_cb, &root_cb, dirs_, this, o);
+    }
+    if (sens) cvodes_->enable_sensitivities(&sens_cb);
+    cvodes_->set_sensitivities_active(sens);
+  }
+  ModeIntegrator* integ = inline_sens           ? static_cast<ModeIntegrator*>(sens_integ_.get())
+                          : (sens || !integ_) ? static_cast<ModeIntegrator*>(cvodes_.get())
+                                              : integ_.get();
+  current_ = integ;
+  stats_ = &res.stats;
+  first_segment_ = true;
+  Jacobian Phi = Jacobian::Identity();
+  State x = x0;
+  if (dist && dist->frame_rotation != 0.0) System::rotate_frame(x, dist->frame_rotation);
+  mode_ = m0;
+  double t = t0;
+  const bool timed = end == SegmentEnd::kDuration;
+  const double t_max = timed ? t0 + duration : sys_.falls().max_step_time;
+  const bool segment = end != SegmentEnd::kStep;
+  State f0 = State::Zero();
+  if (segment && sens) f0 = field(t0, x0, m0);
+  if (push_pending && dist->push_time <= 0.0) {
+    apply_push(x, dist->push_impulse);
+    push_pending = false;
+    res.push_applied = true;
+  }
+  if (rec) start_recording(*rec);
+  bool restart = true;
+  double next_sample = t0;
+  while (true) {
+    if (restart) {
+      flush_stats();
+      if (!integ->reinit(t, x.data(), sens ? Phi.data() : nullptr))
+        return fail(res, Outcome::kIntegratorError, integ->last_error(), t, x);
+      restart = false;
+    }
+    if (rec && next_sample <= t + 1e-15) {
+      record(*rec, t, x);
+      next_sample = t + rec->dt;
+    }
+    double tout = rec ? std::min(next_sample, t_max) : t_max;
+    if (push_pending && dist->push_time < tout) tout = dist->push_time;
+    double tr;
+    const auto status = integ->advance(tout, tr, x.data());
+    if (status == ModeIntegrator::Status::kError)
+      return fail(res, Outcome::kIntegratorError, integ->last_error(), tr, x);
+    if (!x.allFinite()) return fail(res, Outcome::kNonFinite, "state is not finite", tr, x);
+    t = tr;
+    if (status == ModeIntegrator::Status::kReachedTime) {
+      if (push_pending && t >= dist->push_time) {  // the push: new rates, a new mode segment
+        if (rec) record(*rec, t, x);
+        apply_push(x, dist->push_impulse);
+        push_pending = false;
+        res.push_applied = true;
+        restart = true;
+        continue;
+      }
+      if (timed && t >= t_max) {  // a time slice ends: same mode, no reset
+        res.duration = t - t0;
+        res.t_end = t;
+        res.x_minus = res.x_plus = x;
+        res.mode_minus = res.mode_plus = mode_;
+        if (sens) {
+          if (!finish_sensitivities(res, t, x, Phi)) return res;
+          res.jacobian = Phi;
+          res.dx_dt0 = field(t, x, mode_) - Phi * f0;
+          res.dt_dx0.setZero();
+          res.dt_dt0 = 1.0;
+          res.has_jacobian = true;
+        }
+        flush_stats();
+        return res;
+      }
+      if (t >= t_max * (1.0 - 1e-14))
+        return fail(res, Outcome::kNoHeelStrike, "no heel strike within falls.max_step_time", t, x);
+      continue;  // a sampling time
+    }
+    // A root: take the most significant event (falls first, then heel strike, lock, a term's
+    // event, arming).
+    const int* found = integ->roots_found();
+    if (rec) record(*rec, t, x);
+    if (found[System::kHipLow]) return fail(res, Outcome::kHipTooLow, "hip below falls.min_hip_height", t, x);
+    if (found[System::kRollLimit]) return fail(res, Outcome::kRollLimit, "|q1| beyond falls.max_roll", t, x);
+    int event = -1;
+    for (int r : {int(System::kHeelStrike), int(System::kHipLock), int(System::kTermEvent), int(System::kLegsPass)})
+      if (found[r] && !(timed && r != System::kLegsPass)) {  // a time slice stays in its mode
+        event = r;
+        break;
+      }
+    if (found[System::kCounter]) ++res.counter_crossings;
+    if (event < 0) continue;  // only the counter (energy-feedback denominator) crossed: the field is smooth
+    ++res.events;
+    if (event == System::kLegsPass) {
+      // Arming changes event functions only, not the vector field: no saltation (S = I) and no
+      // restart. After a root return CVODES re-evaluates every event function at the root before
+      // going on (cvRcheck2), so the new definition is picked up consistently; a function that is
+      // exactly zero there is masked until it moves away from zero.
+      mode_.armed = true;
+      res.arm_time = t;
+      continue;
+    }
+    if ((end == SegmentEnd::kHipLock && event == System::kHeelStrike) ||
+        (end == SegmentEnd::kHeelStrike && event == System::kHipLock))
+      return fail(res, Outcome::kModeSequence,
+                  event == System::kHeelStrike ? "heel strike before the hip lock that ends the segment"
+                                               : "hip lock before the heel strike that ends the segment",
+                  t, x);
+    if (sens) {
+      if (!finish_sensitivities(res, t, x, Phi)) return res;
+    }
+    if (event == System::kHeelStrike) {
+      const auto imp = sys_.impact(x, mode_);
+      res.duration = t - t0;
+      res.t_end = t;
+      res.x_minus = x;
+      res.mode_minus = mode_;
+      res.x_plus = imp.x_plus;
+      res.mode_plus = imp.mode_plus;
+      res.impulse = imp.impulse;
+      res.step_length = imp.step_length;
+      res.kinetic_energy_loss = imp.kinetic_energy_loss;
+      if (!imp.valid) return fail(res, Outcome::kInvalidImpact, imp.invalid_reason, t, x);
+      if (sens) {
+        const JetState xj = seed(x);
+        const JetState xpj = sys_.template reset<Jet>(xj, mode_);
+        const Jacobian D = jacobian_of(xpj);
+        const EventGeometry e = event_geometry(event, t, x, mode_);
+        if (segment) segment_time_derivatives(res, e, Phi, f0, D);
+        Phi = D * terminal_projection(e) * Phi;
+        res.jacobian = Phi;
+        res.has_jacobian = true;
+      }
+      if (rec) {
+        rec->time_offset += t;
+        rec->step_index += 1;
+      }
+      flush_stats();
+      return res;
+    }
+    // the lock (the hip lock term's, a knee strike) or a term's own event: the declared reset
+    Mode after = mode_;
+    Jacobian D_event = Jacobian::Identity();
+    const State xa = event_reset(event, x, after, sens ? &D_event : nullptr);
+    (event == System::kHipLock ? res.lock_time : res.term_event_time) = t;
+    if (end == SegmentEnd::kHipLock && event == System::kHipLock) {  // the segment ends at the lock
+      res.duration = t - t0;
+      res.t_end = t;
+      res.x_minus = x;
+      res.mode_minus = mode_;
+      res.x_plus = xa;
+      res.mode_plus = after;
+      if (sens) {
+        const EventGeometry e = event_geometry(event, t, x, mode_);
+        segment_time_derivatives(res, e, Phi, f0, D_event);
+        res.jacobian = D_event * terminal_projection(e) * Phi;
+        res.has_jacobian = true;
+      }
+      mode_ = after;
+      flush_stats();
+      return res;
+    }
+    if (sens) Phi = saltation(event_geometry(event, t, x, mode_), t, xa, after, D_event) * Phi;
+    mode_ = after;
+    x = xa;
+    restart = true;
+  }
+}
 
 }  // namespace stridemap

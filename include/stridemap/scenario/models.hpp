@@ -18,6 +18,7 @@
 #include "stridemap/hybrid/biped3d_system.hpp"
 #include "stridemap/hybrid/derived_system.hpp"
 #include "stridemap/hybrid/planar_systems.hpp"
+#include "stridemap/hybrid/simulator.hpp"
 #include "stridemap/model/kneed_walker.hpp"
 #include "stridemap/model/rimless_wheel.hpp"
 
@@ -26,6 +27,15 @@ namespace stridemap {
 // ---- the registered walkers (one entry each) ----
 using AnySystem = std::variant<Biped3dSystem, CompassGaitSystem, SimplestWalkerSystem,
                                DerivedSystem<RimlessWheelDescription>, DerivedSystem<KneedWalkerDescription>>;
+
+// Each registered walker's simulator is compiled once, in src/hybrid/registered_simulators_*.cpp, not
+// in every file that walks or maps (the integration loop and the Jet right-hand side are most of a
+// build's time). A walker added above without a line here still works, compiled where it is used.
+extern template class HybridSimulator<Biped3dSystem>;
+extern template class HybridSimulator<CompassGaitSystem>;
+extern template class HybridSimulator<SimplestWalkerSystem>;
+extern template class HybridSimulator<DerivedSystem<RimlessWheelDescription>>;
+extern template class HybridSimulator<DerivedSystem<KneedWalkerDescription>>;
 
 // What the layers downstream may ask about a model, by its model.type (from the system's traits).
 struct ModelInfo {
