@@ -13,15 +13,10 @@ target_link_libraries(fuzz_config PRIVATE stridemap)
 target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer)
 
-# The subcommands' option registration is compiled again here (STRIDEMAP_COMMAND_SOURCES, the
-# top-level CMakeLists.txt's list; apps/stridemap.cpp holds main).
-add_executable(fuzz_cli_args fuzz_cli_args.cpp ${STRIDEMAP_COMMAND_SOURCES})
-target_link_libraries(fuzz_cli_args PRIVATE stridemap nlohmann_json::nlohmann_json CLI11::CLI11 ${CMAKE_DL_LIBS})
-add_dependencies(fuzz_cli_args stridemap_generated)
-target_include_directories(fuzz_cli_args PRIVATE ${STRIDEMAP_GENERATED_DIR})
-target_compile_definitions(fuzz_cli_args PRIVATE STRIDEMAP_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis"
-                           STRIDEMAP_ANALYSIS_FROM_BIN="${STRIDEMAP_ANALYSIS_FROM_BIN}"
-                           STRIDEMAP_MPI_FROM_BIN="${STRIDEMAP_MPI_FROM_BIN}")
+# The subcommands' option registration is stridemap_commands, compiled with the fuzzer's coverage
+# instrumentation in this build (the top-level CMakeLists.txt).
+add_executable(fuzz_cli_args fuzz_cli_args.cpp)
+target_link_libraries(fuzz_cli_args PRIVATE stridemap_commands nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(fuzz_cli_args PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_cli_args PRIVATE -fsanitize=fuzzer)
 
