@@ -117,6 +117,8 @@ target_include_directories(stridemap PUBLIC
 # start"). glog, gflags and libunwind stay shared: libunwind must come after libgcc_s, or every C++ throw
 # unwinds through its slower unwinder.
 option(STRIDEMAP_STATIC_DEPS "Executables take SUNDIALS, yaml-cpp, SuiteSparse and LAPACK as archives" ON)
+set(alone "$<BOOL:$<TARGET_PROPERTY:STRIDEMAP_STANDALONE>>")  # true while linking the stridemap program
+set(STRIDEMAP_RUNTIME_ARCHIVES "")
 set(STRIDEMAP_SUNDIALS SUNDIALS::cvodes_shared SUNDIALS::arkode_shared)
 set(STRIDEMAP_YAML yaml-cpp)
 find_library(STRIDEMAP_YAML_STATIC NAMES libyaml-cpp.a)
@@ -136,6 +138,33 @@ if(STRIDEMAP_STATIC_DEPS AND TARGET SUNDIALS::cvodes_static AND TARGET SUNDIALS:
     endif()
   endforeach()
   find_library(STRIDEMAP_METIS NAMES metis libmetis.so.5)
+  # The stridemap program alone (target property STRIDEMAP_STANDALONE) also takes the C++ runtime,
+  # libgcc, the Fortran runtime, OpenMP, glog and gflags as archives: each shared library costs its
+  # start (libstdc++ alone 1.4 ms of an idle machine's 2.9 ms for a hello world), and these are all of
+  # them but METIS (no archive), libunwind (its archive is not position-independent), libm and libc.
+  # Tests, benchmarks and a user's programs keep the shared runtimes. Not in a sanitized build.
+  set(STRIDEMAP_RUNTIME_ARCHIVES "")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT STRIDEMAP_SANITIZE)
+    set(found ON)
+    set(archives "")
+    foreach(n libgfortran.a libquadmath.a libgomp.a)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${n} OUTPUT_VARIABLE a
+                      OUTPUT_STRIP_TRAILING_WHITESPACE)
+      if(NOT IS_ABSOLUTE "${a}" OR NOT EXISTS "${a}")
+        set(found OFF)
+      endif()
+      list(APPEND archives "${a}")
+    endforeach()
+    find_library(STRIDEMAP_GLOG_A NAMES libglog.a)
+    find_library(STRIDEMAP_GFLAGS_A NAMES libgflags.a)
+    find_library(STRIDEMAP_UNWIND_SO NAMES libunwind.so.8 unwind)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgcc_eh.a OUTPUT_VARIABLE gcc_eh
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(found AND STRIDEMAP_GLOG_A AND STRIDEMAP_GFLAGS_A AND STRIDEMAP_UNWIND_SO AND EXISTS "${gcc_eh}")
+      set(STRIDEMAP_RUNTIME_ARCHIVES ${archives} ${STRIDEMAP_GLOG_A} ${STRIDEMAP_GFLAGS_A} ${gcc_eh}
+                                     ${STRIDEMAP_UNWIND_SO})
+    endif()
+  endif()
   get_target_property(ceres_deps Ceres::ceres INTERFACE_LINK_LIBRARIES)
   if(archives_found AND STRIDEMAP_METIS)
     set(deps "")
@@ -154,13 +183,33 @@ if(STRIDEMAP_STATIC_DEPS AND TARGET SUNDIALS::cvodes_static AND TARGET SUNDIALS:
           set(r "$<IF:${exe},${STRIDEMAP_${n}_A},${d}>")
         endif()
       endforeach()
+      if(STRIDEMAP_RUNTIME_ARCHIVES AND (d STREQUAL "glog::glog" OR d STREQUAL "gflags"))
+        set(r "$<$<NOT:${alone}>:${d}>")  # the program takes the archives, appended below
+      endif()
       list(APPEND deps "${r}")
     endforeach()
     foreach(extra ${STRIDEMAP_amd_A} ${STRIDEMAP_camd_A} ${STRIDEMAP_colamd_A} ${STRIDEMAP_ccolamd_A}
                   ${STRIDEMAP_suitesparseconfig_A} ${STRIDEMAP_lapack_A} ${STRIDEMAP_f77blas_A} ${STRIDEMAP_cblas_A}
-                  ${STRIDEMAP_atlas_A} gfortran ${STRIDEMAP_METIS} gomp rt)
+                  ${STRIDEMAP_atlas_A})
       list(APPEND deps "$<${exe}:${extra}>")
     endforeach()
+    foreach(extra gfortran gomp)
+      if(STRIDEMAP_RUNTIME_ARCHIVES)
+        list(APPEND deps "$<$<AND:${exe},$<NOT:${alone}>>:${extra}>")
+      else()
+        list(APPEND deps "$<${exe}:${extra}>")
+      endif()
+    endforeach()
+    if(STRIDEMAP_RUNTIME_ARCHIVES)
+      # glog's archive before libgcc_eh's and then libunwind's shared object: libgcc's unwinder (one
+      # object defining every _Unwind_* function) takes them all, libunwind serves glog's stack trace
+      # only (see above)
+      foreach(a ${STRIDEMAP_RUNTIME_ARCHIVES})
+        list(APPEND deps "$<${alone}:${a}>")
+      endforeach()
+    endif()
+    list(APPEND deps "$<${exe}:${STRIDEMAP_METIS}>" "$<${exe}:rt>")
+    set(STRIDEMAP_STANDALONE_LINK_OPTIONS "$<${alone}:-static-libstdc++;-static-libgcc>")
     set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${deps}")
   endif()
 endif()
@@ -199,7 +248,8 @@ add_library(stridemap::cli ALIAS stridemap_commands)
 set_target_properties(stridemap_commands PROPERTIES EXPORT_NAME cli)
 add_dependencies(stridemap_commands stridemap_generated)
 target_include_directories(stridemap_commands PRIVATE ${STRIDEMAP_GENERATED_DIR})
-target_link_libraries(stridemap_commands PUBLIC stridemap PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 glog::glog)
+target_link_libraries(stridemap_commands PUBLIC stridemap PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11
+                      $<$<OR:$<NOT:${alone}>,$<STREQUAL:${STRIDEMAP_RUNTIME_ARCHIVES},>>:glog::glog>)
 target_compile_options(stridemap_commands PRIVATE -Wall -Wextra)
 if(STRIDEMAP_FUZZ)
   # coverage for tests/fuzz/fuzz_cli_args, which links this library rather than compiling it again
@@ -233,8 +283,9 @@ if(STRIDEMAP_WITH_MPI)
   add_dependencies(stridemap_commands stridemap_mpi)
   install(TARGETS stridemap_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()
-# Only the libraries a symbol is taken from are loaded at start.
-target_link_options(stridemap_cli PRIVATE -Wl,--as-needed)
+# Only the libraries a symbol is taken from are loaded at start; the runtimes as archives (above).
+target_link_options(stridemap_cli PRIVATE -Wl,--as-needed ${STRIDEMAP_STANDALONE_LINK_OPTIONS})
+set_target_properties(stridemap_cli PROPERTIES STRIDEMAP_STANDALONE ON)
 
 # The Python module (python/): built when pybind11 is found (.ci/install-deps installs it). Its
 # shared object links the static library, which is then compiled position-independent. Not in a

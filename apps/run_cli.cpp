@@ -7,6 +7,7 @@
 // report_failure).
 #include <glog/logging.h>
 
+#include <cstring>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -17,6 +18,12 @@ namespace stridemap {
 
 int run_cli_installed(int argc, char** argv, const char* installed_datadir) {
   using namespace stridemap::cli;
+  // `--version` alone needs neither glog nor the subcommands' option tables, which are most of the
+  // work of a start (issue 18 part 3); the output is CLI11's own for the flag below.
+  if (argc == 2 && std::strcmp(argv[1], "--version") == 0) {
+    std::cout << STRIDEMAP_VERSION << '\n';
+    return 0;
+  }
   if (installed_datadir) set_installed_analysis_dir(std::string(installed_datadir) + "/stridemap/analysis");
   // Ceres logs through glog; its messages duplicate our labelled outcomes.
   if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging(argv[0]);
