@@ -87,12 +87,17 @@ if(STRIDEMAP_FUZZ)
 endif()
 
 # Random configs within the documented key bounds end in a labelled outcome, never a crash or a hang
-# (issue 16 part 5). Instrumented binaries are too slow for its per-run budget: normal build only.
+# (issue 16 part 5). The hang limit is CPU seconds per run: 20, and 200 for instrumented code (ASan
+# and UBSan make the map about ten times slower), where a memory error or a leak also fails a run.
 find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND AND NOT STRIDEMAP_SANITIZE)
+if(Python3_Interpreter_FOUND)
+  set(property_cpu_seconds 20)
+  if(STRIDEMAP_SANITIZE)
+    set(property_cpu_seconds 200)
+  endif()
   add_test(NAME property_random_configs_labelled_outcome
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/property_test.py $<TARGET_FILE:stridemap_cli>
-      ${PROJECT_SOURCE_DIR}/data 60 16 20)
+      ${PROJECT_SOURCE_DIR}/data 60 16 ${property_cpu_seconds})
   set_tests_properties(property_random_configs_labelled_outcome PROPERTIES TIMEOUT 900)
 endif()
 
