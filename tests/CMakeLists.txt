@@ -109,3 +109,17 @@ if(TARGET stridemap_python AND NOT STRIDEMAP_SANITIZE)
   set_tests_properties(python_module PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:stridemap_python>;STRIDEMAP_CLI=$<TARGET_FILE:stridemap_cli>;STRIDEMAP_DATA=${PROJECT_SOURCE_DIR}/data")
 endif()
+
+# The longest tests first (ctest starts tests in decreasing COST), so that on a fresh machine, which
+# has no timings of earlier runs, they do not start last and run on alone: about 35-50 s each, and
+# the two Monte-Carlo chains about 110 s each in the sanitized build.
+foreach(t out_of_tree_walker bad_input_cli plots report_browser)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES COST 100)
+  endif()
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/long_gtests.cmake
+  "set_tests_properties(Measures.MfptSampledChainAgreesWithTheMonteCarloOnItsTerrain\n"
+  "  Measures.MfptSampledChainIsDeterministicAndResumes PROPERTIES COST 200)\n")
+# after gtest_discover_tests' own include files, which define these tests
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/long_gtests.cmake)

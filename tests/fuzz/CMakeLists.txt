@@ -29,5 +29,5 @@ foreach(target config cli)
   add_test(NAME fuzz_${target}
     COMMAND bash -c "rm -rf corpus_${target} && cp -r '${CMAKE_CURRENT_SOURCE_DIR}/corpus_${target}' corpus_${target} && exec \"$0\" -max_total_time=${STRIDEMAP_FUZZ_SECONDS} -rss_limit_mb=2048 -max_len=8192 -timeout=10 -print_final_stats=1 corpus_${target}" $<TARGET_FILE:${exe}>
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT 300)
+  set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT 300 COST 100)  # started first, as tests/CMakeLists.txt says
 endforeach()
