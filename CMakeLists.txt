@@ -248,8 +248,12 @@ add_library(stridemap::cli ALIAS stridemap_commands)
 set_target_properties(stridemap_commands PROPERTIES EXPORT_NAME cli)
 add_dependencies(stridemap_commands stridemap_generated)
 target_include_directories(stridemap_commands PRIVATE ${STRIDEMAP_GENERATED_DIR})
+set(commands_glog glog::glog)
+if(STRIDEMAP_RUNTIME_ARCHIVES)
+  set(commands_glog "$<$<NOT:${alone}>:glog::glog>")  # the program has glog's archive (above)
+endif()
 target_link_libraries(stridemap_commands PUBLIC stridemap PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11
-                      $<$<OR:$<NOT:${alone}>,$<STREQUAL:${STRIDEMAP_RUNTIME_ARCHIVES},>>:glog::glog>)
+                      ${commands_glog})
 target_compile_options(stridemap_commands PRIVATE -Wall -Wextra)
 if(STRIDEMAP_FUZZ)
   # coverage for tests/fuzz/fuzz_cli_args, which links this library rather than compiling it again
