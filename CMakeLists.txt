@@ -219,7 +219,7 @@ target_compile_options(stridemap PRIVATE -Wall -Wextra)
 
 # The subcommands (each registers itself on the CLI::App) and their output helpers; apps/run_cli.cpp
 # runs them (stridemap::run_cli, include/stridemap/cli.hpp), apps/main.cpp is the program's main. The
-# CLI fuzz target (tests/fuzz) compiles the same list.
+# CLI fuzz target (tests/fuzz) links them as the stridemap_commands library below.
 set(STRIDEMAP_COMMAND_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_simulate.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_analyze.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands_design.cpp
