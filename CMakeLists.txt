@@ -114,8 +114,9 @@ target_include_directories(stridemap PUBLIC
 # archives, compiled position-independent for executables (not for shared objects: the Python module
 # keeps the shared libraries), so executables that link the library take the archives: each choice below
 # is $<IF:exe,archive,shared library>, evaluated for the target that links (docs/results.md, "Process
-# start"). glog, gflags and libunwind stay shared: libunwind must come after libgcc_s, or every C++ throw
-# unwinds through its slower unwinder.
+# start"). For other executables glog, gflags and libunwind stay shared; the stridemap program takes
+# glog and gflags as archives too (below), with libgcc's unwinder kept ahead of libunwind, or every C++
+# throw unwinds through libunwind's slower one.
 option(STRIDEMAP_STATIC_DEPS "Executables take SUNDIALS, yaml-cpp, SuiteSparse and LAPACK as archives" ON)
 set(alone "$<BOOL:$<TARGET_PROPERTY:STRIDEMAP_STANDALONE>>")  # true while linking the stridemap program
 set(STRIDEMAP_RUNTIME_ARCHIVES "")
@@ -143,26 +144,21 @@ if(STRIDEMAP_STATIC_DEPS AND TARGET SUNDIALS::cvodes_static AND TARGET SUNDIALS:
   # start (libstdc++ alone 1.4 ms of an idle machine's 2.9 ms for a hello world), and these are all of
   # them but METIS (no archive), libunwind (its archive is not position-independent), libm and libc.
   # Tests, benchmarks and a user's programs keep the shared runtimes. Not in a sanitized build.
-  set(STRIDEMAP_RUNTIME_ARCHIVES "")
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT STRIDEMAP_SANITIZE)
     set(found ON)
-    set(archives "")
-    foreach(n libgfortran.a libquadmath.a libgomp.a)
-      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${n} OUTPUT_VARIABLE a
+    foreach(n gfortran quadmath gomp gcc_eh)  # the compiler's own archives
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${n}.a OUTPUT_VARIABLE rt_${n}
                       OUTPUT_STRIP_TRAILING_WHITESPACE)
-      if(NOT IS_ABSOLUTE "${a}" OR NOT EXISTS "${a}")
+      if(NOT IS_ABSOLUTE "${rt_${n}}" OR NOT EXISTS "${rt_${n}}")
         set(found OFF)
       endif()
-      list(APPEND archives "${a}")
     endforeach()
     find_library(STRIDEMAP_GLOG_A NAMES libglog.a)
     find_library(STRIDEMAP_GFLAGS_A NAMES libgflags.a)
     find_library(STRIDEMAP_UNWIND_SO NAMES libunwind.so.8 unwind)
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgcc_eh.a OUTPUT_VARIABLE gcc_eh
-                    OUTPUT_STRIP_TRAILING_WHITESPACE)
-    if(found AND STRIDEMAP_GLOG_A AND STRIDEMAP_GFLAGS_A AND STRIDEMAP_UNWIND_SO AND EXISTS "${gcc_eh}")
-      set(STRIDEMAP_RUNTIME_ARCHIVES ${archives} ${STRIDEMAP_GLOG_A} ${STRIDEMAP_GFLAGS_A} ${gcc_eh}
-                                     ${STRIDEMAP_UNWIND_SO})
+    if(found AND STRIDEMAP_GLOG_A AND STRIDEMAP_GFLAGS_A AND STRIDEMAP_UNWIND_SO)
+      set(STRIDEMAP_RUNTIME_ARCHIVES ${rt_gfortran} ${rt_quadmath} ${rt_gomp} ${STRIDEMAP_GLOG_A}
+                                     ${STRIDEMAP_GFLAGS_A} ${rt_gcc_eh} ${STRIDEMAP_UNWIND_SO})
     endif()
   endif()
   get_target_property(ceres_deps Ceres::ceres INTERFACE_LINK_LIBRARIES)
@@ -193,13 +189,11 @@ if(STRIDEMAP_STATIC_DEPS AND TARGET SUNDIALS::cvodes_static AND TARGET SUNDIALS:
                   ${STRIDEMAP_atlas_A})
       list(APPEND deps "$<${exe}:${extra}>")
     endforeach()
-    foreach(extra gfortran gomp)
-      if(STRIDEMAP_RUNTIME_ARCHIVES)
-        list(APPEND deps "$<$<AND:${exe},$<NOT:${alone}>>:${extra}>")
-      else()
-        list(APPEND deps "$<${exe}:${extra}>")
-      endif()
-    endforeach()
+    set(shared_runtimes "${exe}")  # the executables that take the shared Fortran runtime and OpenMP
+    if(STRIDEMAP_RUNTIME_ARCHIVES)
+      set(shared_runtimes "$<AND:${exe},$<NOT:${alone}>>")
+    endif()
+    list(APPEND deps "$<${shared_runtimes}:gfortran>" "$<${shared_runtimes}:gomp>")
     if(STRIDEMAP_RUNTIME_ARCHIVES)
       # glog's archive before libgcc_eh's and then libunwind's shared object: libgcc's unwinder (one
       # object defining every _Unwind_* function) takes them all, libunwind serves glog's stack trace
