@@ -96,6 +96,7 @@ add_library(stridemap
   src/robustness/robustness_run.cpp
   src/diagrams/diagrams.cpp
   src/diagrams/bifurcation_curves.cpp
+  src/diagrams/bifurcation_row_exchange.cpp
   src/continuation/parametric_map.cpp
   src/continuation/branch.cpp
   src/continuation/continuation.cpp

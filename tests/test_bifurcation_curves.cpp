@@ -176,3 +176,44 @@ TEST(BifurcationCurves, RejectsInputThatCannotBeTraced) {
   std::vector<StabilityCell> three(3);
   EXPECT_THROW(bifurcation_curves(compass(), point, m.y, three, 1), ConfigError);
 }
+
+// Two processes (issue 18 part 4), played here in one: each traces every other row, the rows cross
+// over as JSON text (bifurcation_row_to_json, as the ranks' allgather sends them), and the curves of
+// the process that continues them equal the single process's, bit for bit (their JSON is equal).
+TEST(BifurcationCurves, RowsSharedByTwoProcessesGiveTheSameCurves) {
+  const CompassMap& m = compass_map();
+  std::vector<BifurcationCurveRow> of_rank1;
+  BifurcationRowShare r1;
+  r1.rank = 1;
+  r1.ranks = 2;
+  r1.curves = false;
+  r1.merge = [&](std::vector<BifurcationCurveRow>& rows) { of_rank1 = rows; };
+  const BifurcationCurves alone1 = bifurcation_curves(compass(), m.x, m.y, m.cells, 1, {}, {}, r1);
+  EXPECT_TRUE(alone1.curves.empty());
+  int traced_by_1 = 0;
+  for (const BifurcationCurveRow& r : of_rank1) traced_by_1 += r.row >= 0 ? 1 : 0;
+  EXPECT_EQ(traced_by_1, 1);  // of the 3 rows, row 1
+  BifurcationRowShare r0;
+  r0.ranks = 2;
+  r0.merge = [&](std::vector<BifurcationCurveRow>& rows) {
+    for (size_t j = 0; j < rows.size(); ++j)
+      if (rows[j].row < 0) {
+        ASSERT_GE(of_rank1[j].row, 0) << j;
+        rows[j] = bifurcation_row_from_json(nlohmann::json::parse(bifurcation_row_to_json(of_rank1[j]).dump()));
+      }
+  };
+  const BifurcationCurves shared = bifurcation_curves(compass(), m.x, m.y, m.cells, 2, {}, {}, r0);
+  const BifurcationCurves& alone = compass_curves(1);
+  ASSERT_FALSE(alone.curves.empty());
+  EXPECT_EQ(bifurcation_curves_to_json(shared).dump(), bifurcation_curves_to_json(alone).dump());
+  for (size_t j = 0; j < alone.rows.size(); ++j)  // the exchange loses nothing, non-finite numbers included
+    EXPECT_EQ(bifurcation_row_to_json(shared.rows[j]).dump(), bifurcation_row_to_json(alone.rows[j]).dump()) << j;
+  BifurcationCurveRow odd;
+  odd.row = 4;
+  odd.y = std::numeric_limits<double>::quiet_NaN();
+  odd.points.push_back({});
+  odd.points[0].accuracy = -std::numeric_limits<double>::infinity();
+  const BifurcationCurveRow back = bifurcation_row_from_json(nlohmann::json::parse(bifurcation_row_to_json(odd).dump()));
+  EXPECT_TRUE(std::isnan(back.y));
+  EXPECT_EQ(back.points.at(0).accuracy, -std::numeric_limits<double>::infinity());
+}

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 #include "stridemap/continuation/bifurcation_curve.hpp"
@@ -314,7 +315,10 @@ std::vector<BifurcationCurve> continued_curves(const Config& config, const GridA
 
 BifurcationCurves bifurcation_curves(const Config& config, const GridAxis& ax, const GridAxis& ay,
                                      const std::vector<StabilityCell>& cells, int threads,
-                                     const BifurcationCurveOptions& opt, const Progress& progress) {
+                                     const BifurcationCurveOptions& opt, const Progress& progress,
+                                     const BifurcationRowShare& share) {
+  if (share.ranks < 1 || share.rank < 0 || share.rank >= share.ranks || (share.ranks > 1 && !share.merge))
+    throw std::invalid_argument("bifurcation_curves: BifurcationRowShare needs 0 <= rank < ranks and a merge");
   try {
     check_continuation_key(ax.key);
   } catch (const ConfigError& e) {
@@ -333,14 +337,25 @@ BifurcationCurves bifurcation_curves(const Config& config, const GridAxis& ax, c
   BifurcationCurves out;
   out.x_key = ax.key;
   out.y_key = ay.key;
-  // rows in parallel: a row depends only on the config, its y and its cells (see the header)
+  // rows in parallel: a row depends only on the config, its y and its cells (see the header); this
+  // process's rows j = rank + k ranks
+  const long mine = (ay.n - share.rank + share.ranks - 1) / share.ranks;
   WorkListOptions parallel;
   parallel.threads = std::max(1, threads);
-  if (progress) parallel.progress = [&](long finished, long rows) { progress(int(finished), int(rows)); };
-  out.rows = parallel_map<BifurcationCurveRow>(
-      ay.n,
-      [&](int) { return [&](long j) { return trace_row(config, ax, ay, int(j), cells, opt); }; },
+  if (progress) parallel.progress = [&](long finished, long) { progress(int(finished), int(mine)); };
+  out.rows.assign(size_t(ay.n), BifurcationCurveRow{});
+  for (BifurcationCurveRow& r : out.rows) r.row = -1;  // traced elsewhere
+  run_work_list(
+      mine,
+      [&](int) -> WorkItem {
+        return [&](long k) {
+          const long j = share.rank + k * share.ranks;
+          out.rows[size_t(j)] = trace_row(config, ax, ay, int(j), cells, opt);
+        };
+      },
       parallel);
+  if (share.ranks > 1) share.merge(out.rows);
+  if (!share.curves) return out;
   out.curves = opt.continue_curves ? continued_curves(config, ax, ay, out.rows, opt)
                                    : link_bifurcation_points(out.rows, opt.link_distance);
   return out;

@@ -29,12 +29,13 @@
 // continuation's); a continued curve also lies between rows; a curve that is crossed by no row (nearly
 // parallel to the x axis between two rows) is not found.
 //
-// Determinism: rows run in parallel (threads), each with its own return map built from the config with the
-// row's y; a row depends only on the config, its y and its cells, and results are stored by row index, so
-// the curves are bit-identical whatever the thread count.
+// Determinism: rows run in parallel (threads, MPI ranks: BifurcationRowShare), each with its own return map
+// built from the config with the row's y; a row depends only on the config, its y and its cells, and
+// results are stored by row index, so the curves are bit-identical whatever the thread and rank count.
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -125,9 +126,24 @@ struct BifurcationCurves {
 
 // cells: the stability map of (config, x, y) (stability_map(), row-major, row j = y index). Throws
 // ConfigError for keys that cannot be continued, an empty x range or a cell count that does not match.
+// Several processes (MPI; the library knows no MPI, the command supplies `merge`): this process traces the
+// rows j with j % ranks == rank; merge is then called with every row (the other ranks' rows with row = -1)
+// and must fill them in exactly as their ranks traced them (bifurcation_row_to_json / _from_json are
+// exact). The curves (each continued from a row point not yet on one, in order) are then continued by
+// the processes with `curves` set; the others return the rows alone.
+struct BifurcationRowShare {
+  int rank = 0, ranks = 1;
+  bool curves = true;
+  std::function<void(std::vector<BifurcationCurveRow>& rows)> merge;
+};
 BifurcationCurves bifurcation_curves(const Config& config, const GridAxis& x, const GridAxis& y,
                                      const std::vector<StabilityCell>& cells, int threads,
-                                     const BifurcationCurveOptions& opt = {}, const Progress& progress = {});
+                                     const BifurcationCurveOptions& opt = {}, const Progress& progress = {},
+                                     const BifurcationRowShare& share = {});
+// A traced row as JSON and back, bit for bit (non-finite numbers as the strings "nan", "inf", "-inf"):
+// what processes exchange.
+nlohmann::json bifurcation_row_to_json(const BifurcationCurveRow& row);
+BifurcationCurveRow bifurcation_row_from_json(const nlohmann::json& j);
 
 // The linking step alone (rows as above): curves of points of one type on consecutive rows.
 std::vector<BifurcationCurve> link_bifurcation_points(const std::vector<BifurcationCurveRow>& rows,
