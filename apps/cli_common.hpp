@@ -122,7 +122,7 @@ int run_robustness(const CommonOptions& o, const std::string& measure, const std
                    const std::string& along = "", const std::vector<std::string>& compare = {}, bool plot = false);
 int run_continue(const CommonOptions& o, const std::string& key, double from, double to, long max_points,
                  const std::string& out_dir, double step, bool switch_pd);
-int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, const std::string& out_dir,
+int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, int threads, const std::string& out_dir,
                       bool plot);
 int run_stability_map(const CommonOptions& o, const std::string& x, const std::string& y, int threads,
                       const std::string& out_dir, bool plot, bool boundaries = false);

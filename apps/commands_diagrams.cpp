@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -30,27 +31,33 @@ Progress terminal_progress(const char* what) {
 }
 
 // Resumable long runs: finished columns/rows go to the journal DIR/.journal-NAME.jsonl
-// (parallel/journal.hpp: index, checksum and JSON per line, in order) as they are computed; a run
-// started again with the same command reads the valid leading ones back and goes on. The journal is
-// opened when there is one to read back, else with the first record, so a run refused by its checks
-// writes nothing. The final outputs are written atomically at the end and the journal removed.
+// (parallel/journal.hpp: index, checksum and JSON per line) as they are computed; a run started again
+// with the same command reads the valid ones back and goes on. The journal is opened when there is one
+// to read back, else with the first record, so a run refused by its checks writes nothing. The final
+// outputs are written atomically at the end and the journal removed. Under mpirun a rank that computes
+// records of its own journals them to its own file (rank_journal_path).
 class RunJournal {
  public:
-  // decode(index, record) turns a record read back into the caller's form (throws or false: computed again)
+  // decode(index, record) turns a record read back into the caller's form (throws or false: computed
+  // again); in_order: the records depend on the ones before them (a row warm-started from the row below)
   RunJournal(const std::string& dir, const std::string& name, const std::string& fingerprint, long items,
-             const std::function<bool(long, const json&)>& decode)
-      : path_(dir.empty() ? "" : dir + "/.journal-" + name + ".jsonl"), fingerprint_(fingerprint), items_(items) {
-    options_.in_order = true;  // a row (column) is warm-started from the one before it
+             bool in_order, const std::function<bool(long, const json&)>& decode, int rank = 0, int ranks = 1)
+      : path_(dir.empty() ? "" : rank_journal_path(dir + "/.journal-" + name + ".jsonl", rank, ranks)),
+        fingerprint_(fingerprint),
+        items_(items) {
+    options_.in_order = in_order;
     options_.accept = decode;
     if (!path_.empty() && std::ifstream(path_).good()) open();
   }
-  void append(long index, const json& record) {
+  void append(long index, const json& record) {  // thread-safe
     if (path_.empty()) return;
+    const std::string text = record.dump();
+    std::lock_guard<std::mutex> lock(mu_);
     if (!journal_) {
       options_.accept = {};
       open();
     }
-    journal_->append(index, record.dump());
+    journal_->append(index, text);
   }
   void finish() {
     if (journal_) journal_->remove();
@@ -61,6 +68,7 @@ class RunJournal {
   std::string path_, fingerprint_;
   long items_;
   JournalOptions options_;
+  std::mutex mu_;
   std::unique_ptr<Journal> journal_;
 };
 
@@ -109,37 +117,77 @@ StabilityCell cell_from_json(const json& cj) {
   cell.fixed_point = vec_from(cj.at("fixed_point"));
   return cell;
 }
+// The merge of a shared grid: the items another rank computed (mine(item) false: left empty here)
+// filled in from that rank's, exchanged as JSON (allgather; exact for every double).
+template <class T, class Mine, class ToJson, class FromJson>
+std::function<void(std::vector<T>&)> merge_from_ranks(const MpiSession& mpi, Mine mine, ToJson to_json,
+                                                      FromJson from_json) {
+  return [&mpi, mine, to_json, from_json](std::vector<T>& items) {
+    std::vector<json> records(items.size());
+    for (size_t i = 0; i < items.size(); ++i)
+      if (mine(items[i])) records[i] = to_json(items[i]);
+    mpi.allgather(records);
+    for (size_t i = 0; i < items.size(); ++i)
+      if (!mine(items[i])) items[i] = from_json(records[i]);
+  };
+}
 }  // namespace
 
-int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, const std::string& out_dir,
+int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, int threads, const std::string& out_dir,
                       bool want_plot) {
   MpiSession mpi;
   const Config c = load_config(o);
   if (want_plot && out_dir.empty()) throw ConfigError("--plot: needs --out DIR");
   check_orbit_diagram(c, opt);
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // the chains are what runs in parallel: this process's share of them, at most
+  const int my_chains = (opt.chains - std::min(mpi.rank(), opt.chains) + mpi.size() - 1) / mpi.size();
+  threads = std::max(1, std::min(threads, my_chains));
   // created, writable and ours before the journal is read or any column computed
   mpi.prepare_output(out_dir);
-  // The sweep is one chain (each value warm-started from the last one's attractor): under mpirun rank 0
-  // computes it and the other ranks end; splitting it would change the attractors it follows.
-  record_computed_by(mpi.size(), 1);
-  if (mpi.rank() != 0) return 0;
   std::ostringstream args;
   args.precision(17);
   args << opt.key << " " << opt.from << " " << opt.to << " " << opt.n << " " << opt.transient << " " << opt.record
-       << " " << opt.distinct_tolerance;
-  std::vector<OrbitDiagramColumn> done;
-  RunJournal journal(out_dir, "orbit", fingerprint("orbit-diagram", c, args.str()), opt.n,
-                     [&](long, const json& e) {
-                       done.push_back(column_from_json(e));
-                       return true;
-                     });
-  long next_column = static_cast<long>(done.size());
-  if (!done.empty())
-    std::fprintf(stderr, "stridemap orbit-diagram: resumed %zu of %d columns from the journal in %s\n", done.size(), opt.n,
-                 out_dir.c_str());
-  const auto cols = orbit_diagram(c, opt, terminal_progress("orbit diagram"), &done, [&](const OrbitDiagramColumn& col) {
-    journal.append(next_column++, column_to_json(col));
+       << " " << opt.distinct_tolerance << " " << opt.chains;
+  // Each rank journals the columns of its own chains (a chain's columns depend on the ones before it in
+  // the chain: orbit_diagram goes on after each chain's leading run read back).
+  std::vector<OrbitDiagramColumn> done(size_t(opt.n));
+  long resumed = 0;
+  const std::unique_ptr<RunJournal> journal = mpi.run([&] {
+    return std::make_unique<RunJournal>(
+        out_dir, "orbit", fingerprint("orbit-diagram", c, args.str()), opt.n, false,
+        [&](long i, const json& e) {
+          done[size_t(i)] = column_from_json(e);
+          ++resumed;
+          return true;
+        },
+        mpi.rank(), mpi.size());
   });
+  if (resumed > 0)
+    std::fprintf(stderr, "stridemap orbit-diagram: %sresumed %ld of %d columns from the journal in %s\n",
+                 mpi.size() > 1 ? ("rank " + std::to_string(mpi.rank()) + " ").c_str() : "", resumed, opt.n,
+                 out_dir.c_str());
+  OrbitDiagramShare share;
+  share.threads = threads;
+  share.rank = mpi.rank();
+  share.ranks = mpi.size();
+  share.merge = merge_from_ranks<OrbitDiagramColumn>(
+      mpi, [](const OrbitDiagramColumn& col) { return !col.outcome.empty(); }, column_to_json, column_from_json);
+  if (mpi.size() > opt.chains && mpi.rank() == 0)
+    std::fprintf(stderr, "stridemap orbit-diagram: %d chain%s for %d ranks: ranks from %d on have none (--chains)\n",
+                 opt.chains, opt.chains == 1 ? "" : "s", mpi.size(), opt.chains);
+  const auto cols = mpi.run([&] {
+    return orbit_diagram(c, opt, mpi.rank() == 0 ? terminal_progress("orbit diagram") : Progress(), &done,
+                         [&](int i, const OrbitDiagramColumn& col) { journal->append(i, column_to_json(col)); }, share);
+  });
+  record_computed_by(mpi.size(), threads);
+  // Every rank keeps its journal until rank 0 has written the results (a broadcast from it says so).
+  if (mpi.rank() != 0) {
+    std::string written;
+    mpi.broadcast(written);
+    journal->finish();
+    return 0;
+  }
   std::ostringstream csv;
   csv.precision(12);
   csv << "parameter,index,step_time,step_length,outcome\n";
@@ -151,19 +199,26 @@ int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, co
     if (col.fell) csv << col.parameter << ",0,nan,nan," << col.outcome << "\n";
     j.push_back({{"parameter", col.parameter}, {"outcome", col.outcome}, {"period", col.period}});
   }
-  json report = {{"param", opt.key}, {"columns", j}};
-  if (!out_dir.empty()) {
-    ensure_directory(out_dir);
-    write_file_atomic(out_dir + "/orbit.csv", stamp_csv(csv.str(), {"orbit", opt.key}));
-    write_file_atomic(out_dir + "/orbit.json", stamp_json(report).dump(2) + "\n");
-    journal.finish();
-    if (want_plot) plot_with_script("plot_orbit_diagram.py", out_dir, o.json);
-  }
+  json report = {{"param", opt.key}, {"chains", opt.chains}, {"columns", j}};
+  mpi.run([&] {
+    if (!out_dir.empty()) {
+      ensure_directory(out_dir);
+      write_file_atomic(out_dir + "/orbit.csv", stamp_csv(csv.str(), {"orbit", opt.key}));
+      write_file_atomic(out_dir + "/orbit.json", stamp_json(report).dump(2) + "\n");
+    }
+    std::string written = "written";
+    mpi.broadcast(written);
+    journal->finish();
+    return 0;
+  });
+  if (!out_dir.empty() && want_plot) plot_with_script("plot_orbit_diagram.py", out_dir, o.json);
   if (o.json) {
     std::cout << report.dump(2) << "\n";
   } else {
     std::cout << "orbit diagram over " << opt.key << " (" << opt.n << " values, " << opt.transient << " transient, "
-              << opt.record << " recorded map evaluations each)\n";
+              << opt.record << " recorded map evaluations each"
+              << (opt.chains > 1 ? ", " + std::to_string(opt.chains) + " chains" : "")
+              << ")\n";
     for (const auto& col : cols)
       std::printf("  %-.8g  %s\n", col.parameter,
                   col.fell ? ("falls: " + col.outcome).c_str()
@@ -193,7 +248,7 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
   std::vector<StabilityCell> done;
   const std::unique_ptr<RunJournal> journal = mpi.run([&] {
     return std::make_unique<RunJournal>(mpi.rank() == 0 ? out_dir : "", "stability-map",
-                                        fingerprint("stability-map", c, args.str()), ay.n, [&](long, const json& row) {
+                                        fingerprint("stability-map", c, args.str()), ay.n, true, [&](long, const json& row) {
                                           std::vector<StabilityCell> cells;
                                           for (const json& cj : row) cells.push_back(cell_from_json(cj));
                                           if (cells.size() != size_t(ax.n)) return false;
@@ -215,14 +270,8 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
   GridShare share;
   share.rank = mpi.rank();
   share.ranks = mpi.size();
-  share.merge = [&mpi](std::vector<StabilityCell>& row) {  // the other ranks' cells, as they computed them
-    std::vector<json> records(row.size());
-    for (size_t i = 0; i < row.size(); ++i)
-      if (!row[i].outcome.empty()) records[i] = cell_to_json(row[i]);
-    mpi.allgather(records);
-    for (size_t i = 0; i < row.size(); ++i)
-      if (row[i].outcome.empty()) row[i] = cell_from_json(records[i]);
-  };
+  share.merge = merge_from_ranks<StabilityCell>(
+      mpi, [](const StabilityCell& cell) { return !cell.outcome.empty(); }, cell_to_json, cell_from_json);
   const auto cells = mpi.run([&] {
     return stability_map(c, ax, ay, threads, mpi.rank() == 0 ? terminal_progress("stability map") : Progress(), &done,
                          [&](int row, const std::vector<StabilityCell>& rc) {
@@ -233,10 +282,23 @@ int run_stability_map(const CommonOptions& o, const std::string& xs, const std::
                          share);
   });
   record_computed_by(mpi.size(), threads);
-  // The boundaries' rows (continuations) are traced by rank 0 alone, on its threads.
-  if (mpi.rank() != 0) return 0;
+  // The boundaries' rows (continuations across each row) are shared by the ranks like the map's cells
+  // (row j on rank j % N, then exchanged); rank 0 continues the curves from them.
   BifurcationCurves curves;
-  if (boundaries) curves = bifurcation_curves(c, ax, ay, cells, threads, {}, terminal_progress("boundaries (rows)"));
+  if (boundaries) {
+    BifurcationRowShare rows;
+    rows.rank = mpi.rank();
+    rows.ranks = mpi.size();
+    rows.curves = mpi.rank() == 0;
+    rows.merge = merge_from_ranks<BifurcationCurveRow>(
+        mpi, [](const BifurcationCurveRow& row) { return row.row >= 0; }, bifurcation_row_to_json,
+        bifurcation_row_from_json);
+    curves = mpi.run([&] {
+      return bifurcation_curves(c, ax, ay, cells, threads, {},
+                                mpi.rank() == 0 ? terminal_progress("boundaries (rows)") : Progress(), rows);
+    });
+  }
+  if (mpi.rank() != 0) return 0;
   std::ostringstream csv;
   csv.precision(12);
   csv << ax.key << "," << ay.key << ",outcome,spectral_radius,period\n";
@@ -295,6 +357,7 @@ void add_diagram_commands(CLI::App& app, int& exit_code) {
   struct OrbitArgs {
     CommonOptions common;
     OrbitDiagramOptions od;
+    int threads = 0;
     std::string out;
     bool plot = false;
   };
@@ -309,9 +372,15 @@ void add_diagram_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0, 1000000));
   orbit->add_option("--record", o->od.record, "map evaluations recorded per value (default 64)")
       ->check(CLI::Range(1, 100000));
+  orbit->add_option("--chains", o->od.chains,
+                    "cut the values into this many consecutive sweeps computed in parallel (threads, MPI ranks), "
+                    "each after the first started by a coarse sweep from --from; default 1: one sweep")
+      ->check(CLI::Range(1, kMaxGridPoints));
+  orbit->add_option("--threads", o->threads, "worker threads for the chains (default: all cores); results do not depend on it")
+      ->check(CLI::Range(0, kMaxThreads));
   orbit->add_option("--out", o->out, "output directory for orbit.csv, orbit.json");
   orbit->add_flag("--plot", o->plot, "also draw DIR/orbit_diagram.png/.svg (analysis/plot_orbit_diagram.py)");
-  orbit->callback([o, &exit_code] { exit_code = run_orbit_diagram(o->common, o->od, o->out, o->plot); });
+  orbit->callback([o, &exit_code] { exit_code = run_orbit_diagram(o->common, o->od, o->threads, o->out, o->plot); });
 
   struct MapArgs {
     CommonOptions common;

@@ -109,7 +109,7 @@ py::dict stability_map_py(const Config& c, const py::tuple& x, const py::tuple& 
 }
 
 py::dict orbit_diagram_py(const Config& c, const std::string& key, double from, double to, int n, int transient,
-                          int record) {
+                          int record, int chains, int threads) {
   OrbitDiagramOptions opt;
   opt.key = key;
   opt.from = from;
@@ -117,16 +117,22 @@ py::dict orbit_diagram_py(const Config& c, const std::string& key, double from, 
   opt.n = n;
   opt.transient = transient;
   opt.record = record;
+  opt.chains = chains;
   // the bounds of the command's --n, --transient, --record
   if (n < 1 || n > kMaxGridPoints) throw ConfigError("n: " + std::to_string(n) + " is not in 1.." + std::to_string(kMaxGridPoints));
   if (transient < 0 || transient > 1000000) throw ConfigError("transient: " + std::to_string(transient) + " is not in 0..1000000");
   if (record < 1 || record > 100000) throw ConfigError("record: " + std::to_string(record) + " is not in 1..100000");
   check_orbit_diagram(c, opt);
+  thread_count(threads, 1);  // its bounds, before any work
   const std::vector<OrbitDiagramColumn> cols =
-      run_released([&] { return orbit_diagram(c, opt, stderr_progress("orbit diagram")); });
+      run_released([&] {
+        OrbitDiagramShare share;
+        share.threads = thread_count(threads, opt.chains);
+        return orbit_diagram(c, opt, stderr_progress("orbit diagram"), nullptr, {}, share);
+      });
   json j = json::array();
   for (const auto& col : cols) j.push_back({{"parameter", col.parameter}, {"outcome", col.outcome}, {"period", col.period}});
-  const json report = {{"param", opt.key}, {"columns", j}};
+  const json report = {{"param", opt.key}, {"chains", opt.chains}, {"columns", j}};
   const py::ssize_t nc = static_cast<py::ssize_t>(cols.size()), nr = record;
   py::array_t<double> param(nc), step_time({nc, nr}), step_length({nc, nr});
   py::array_t<int> period(nc);
@@ -308,8 +314,9 @@ void bind_sweeps(py::module_& m) {
 report (its --json), x, y, outcome (ny lists of nx), spectral_radius, period (ny x nx, NaN without a
 cycle), fixed_point (ny x nx x dim), boundaries (the curves' dict, or None).)");
   m.def("orbit_diagram", &orbit_diagram_py, py::arg("config"), py::arg("param"), py::arg("from_"), py::arg("to"),
-        py::arg("n") = 50, py::arg("transient") = 400, py::arg("record") = 64,
-        R"(`stridemap orbit-diagram --param KEY --from V --to V [--n --transient --record]`: report (its
+        py::arg("n") = 50, py::arg("transient") = 400, py::arg("record") = 64, py::arg("chains") = 1,
+        py::arg("threads") = 0,
+        R"(`stridemap orbit-diagram --param KEY --from V --to V [--n --transient --record --chains --threads]`: report (its
 --json), parameter, period, outcome, step_time and step_length (n x record, NaN after a fall), state.)");
   m.def("robustness", &robustness_py, py::arg("config"), py::arg("measure"), py::arg("threads") = 0,
         py::arg("along") = py::none(), py::arg("compare") = std::vector<Config>{},

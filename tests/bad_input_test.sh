@@ -57,6 +57,9 @@ bad_case transient_negative "--transient" "${od[@]}" --transient -1
 bad_case record_zero "--record" "${od[@]}" --record 0
 bad_case from_nan "--from" orbit-diagram "$cfg" --param ground.slope --from nan --to 0.07
 bad_case to_text "--to" orbit-diagram "$cfg" --param ground.slope --from 0.06 --to 0.07abc
+bad_case chains_zero "--chains" "${od[@]}" --chains 0
+bad_case chains_above_n "--chains" "${od[@]}" --n 4 --chains 5
+bad_case od_threads "--threads" "${od[@]}" --threads -2
 bad_case od_range "ground.slope" orbit-diagram "$cfg" --param ground.slope --from 0.06 --to 100
 
 ct=(continue "$cfg" --param ground.slope --to 0.07)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The grid commands under MPI (issue 18 part 4): stability-map (with --boundaries), orbit-diagram and
+# The grid commands under MPI (issue 18 part 4): stability-map (with --boundaries), orbit-diagram (one sweep and chains) and
 # robustness --along from 2 ranks give the files of one process with 1 and with 2 threads, byte for byte
 # but for the provenance (which records ranks x threads), also when a stopped run is resumed.
 # Usage: mpi_grids_test.sh MPIRUN STRIDEMAP_BINARY DATA_DIR
@@ -36,6 +36,7 @@ same_three map stability_map.csv stability_map.json boundaries.csv boundaries.js
 computed_by "$tmp/map_2x1/stability_map.json" 2 1 && computed_by "$tmp/map_1x2/stability_map.json" 1 2 && ok \
   || bad "stability_map.json does not record ranks x threads"
 
+# the orbit diagram as one sweep (rank 0 computes it) and cut into 3 chains shared by threads and ranks
 od=(orbit-diagram "$cfg" --param ground.slope --from 0.06 --to 0.09 --n 6 --transient 100 --record 16)
 "$bin" "${od[@]}" --out "$tmp/orbit_1x1" >/dev/null 2>&1 && ok || bad "orbit-diagram, 1 process"
 "${mpi[@]}" "$bin" "${od[@]}" --out "$tmp/orbit_2x1" >"$tmp/out" 2>&1 && ok || bad "orbit-diagram, 2 ranks: $(head -c 400 "$tmp/out")"
@@ -43,6 +44,20 @@ for f in orbit.csv orbit.json; do
   same_results "$tmp/orbit_1x1/$f" "$tmp/orbit_2x1/$f" && ok || bad "orbit-diagram: $f differs from 2 ranks"
 done
 computed_by "$tmp/orbit_2x1/orbit.json" 2 1 && ok || bad "orbit.json does not record the ranks"
+three_ways chains "${od[@]}" --chains 3
+same_three chains orbit.csv orbit.json
+computed_by "$tmp/chains_2x1/orbit.json" 2 1 && computed_by "$tmp/chains_1x2/orbit.json" 1 2 && ok \
+  || bad "orbit.json with chains does not record ranks x threads"
+# stopped by its budget under 2 ranks, each rank keeps the journal of its chains' columns; the rerun
+# resumes them and ends with the uninterrupted files
+"${mpi[@]}" "$bin" "${od[@]}" --chains 3 --threads 1 --out "$tmp/oc" --set budget.map_evaluations=400 >/dev/null 2>&1 \
+  && bad "2-rank orbit diagram with a tiny budget did not stop" || ok
+[ -s "$tmp/oc/.journal-orbit.jsonl.rank0of2" ] && [ -s "$tmp/oc/.journal-orbit.jsonl.rank1of2" ] \
+  && [ ! -e "$tmp/oc/orbit.csv" ] && ok || bad "budget-stopped orbit diagram kept no journal per rank"
+"${mpi[@]}" "$bin" "${od[@]}" --chains 3 --threads 1 --out "$tmp/oc" >/dev/null 2>"$tmp/err" && grep -q "resumed" "$tmp/err" \
+  && ok || bad "2-rank orbit rerun did not resume: $(head -c 300 "$tmp/err")"
+same_results "$tmp/chains_1x1/orbit.csv" "$tmp/oc/orbit.csv" && ok || bad "resumed 2-rank orbit diagram differs"
+ls -a "$tmp/oc" | grep -q journal && bad "the journals are left after the results were written" || ok
 
 al=(robustness "$cfg" --measure push_limit --set "robustness.phases=[0.4]" --along ground.slope=0.04:0.06:3)
 three_ways along "${al[@]}"

@@ -14,6 +14,18 @@ Config compass() {
   return Config::from_file(std::string(STRIDEMAP_DATA_DIR) + "/compass_gait.yaml");
 }
 
+// 10 slopes across the first doublings, short transients
+OrbitDiagramOptions short_compass_sweep() {
+  OrbitDiagramOptions o;
+  o.key = "ground.slope";
+  o.from = 0.07;
+  o.to = 0.088;
+  o.n = 10;
+  o.transient = 100;
+  o.record = 16;
+  return o;
+}
+
 // Most negative real multiplier + 1 at the period-1 gait on a slope (warm-started).
 double pd_test_function(ReturnMap& map, double slope, Eigen::VectorXd& x) {
   map.set_parameter("ground.slope", slope);
@@ -104,17 +116,11 @@ TEST(StabilityMap, RejectsMalformedAxis) {
 }
 
 TEST(Resume, OrbitDiagramAndStabilityMapGoOnWhereTheyStopped) {
-  OrbitDiagramOptions o;
-  o.key = "ground.slope";
-  o.from = 0.07;
-  o.to = 0.088;
-  o.n = 10;
-  o.transient = 100;
-  o.record = 16;
+  OrbitDiagramOptions o = short_compass_sweep();
   const auto full = orbit_diagram(compass(), o);
   std::vector<OrbitDiagramColumn> part(full.begin(), full.begin() + 4);
   int called = 0;
-  const auto resumed = orbit_diagram(compass(), o, {}, &part, [&](const OrbitDiagramColumn&) { ++called; });
+  const auto resumed = orbit_diagram(compass(), o, {}, &part, [&](int, const OrbitDiagramColumn&) { ++called; });
   EXPECT_EQ(called, 6);
   ASSERT_EQ(resumed.size(), full.size());
   for (size_t i = 0; i < full.size(); ++i) {
@@ -131,4 +137,43 @@ TEST(Resume, OrbitDiagramAndStabilityMapGoOnWhereTheyStopped) {
     EXPECT_EQ(again[i].outcome, grid[i].outcome);
     EXPECT_EQ(again[i].spectral_radius, grid[i].spectral_radius);
   }
+}
+
+// Chains (issue 18 part 4): the values cut into consecutive sweeps, each from the config's initial state,
+// the same columns whatever the thread count; the first chain is the one sweep's start; a resumed run
+// with chains finished, partly finished and not started equals the uninterrupted one.
+TEST(OrbitDiagram, ChainsAreIndependentSweepsWhateverTheThreadCount) {
+  OrbitDiagramOptions o = short_compass_sweep();
+  const auto one_sweep = orbit_diagram(compass(), o);
+  o.chains = 3;
+  EXPECT_EQ(orbit_chain_range(10, 3, 0).first, 0);
+  EXPECT_EQ(orbit_chain_range(10, 3, 0).last, 3);
+  EXPECT_EQ(orbit_chain_range(10, 3, 2).last, 10);
+  OrbitDiagramShare two_threads;
+  two_threads.threads = 2;
+  const auto one = orbit_diagram(compass(), o);
+  const auto two = orbit_diagram(compass(), o, {}, nullptr, {}, two_threads);
+  ASSERT_EQ(one.size(), 10u);
+  ASSERT_EQ(two.size(), 10u);
+  for (size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].step_time, two[i].step_time) << i;  // bit-identical
+    EXPECT_EQ(one[i].state, two[i].state) << i;
+  }
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(one[size_t(i)].step_time, one_sweep[size_t(i)].step_time) << i;
+  // the later chains follow the sweep's attractor (period 2 past the doubling at 0.0766, no fall; a
+  // cold start from the config's state falls at 0.076..0.080)
+  for (size_t i = 0; i < one.size(); ++i) {
+    ASSERT_FALSE(one[i].fell) << one[i].parameter;
+    if (one[i].parameter > 0.0775 && one[i].parameter < 0.085) EXPECT_EQ(one[i].period, 2) << one[i].parameter;
+  }
+  std::vector<OrbitDiagramColumn> part(10);
+  for (int i : {0, 1, 2, 3}) part[size_t(i)] = one[size_t(i)];  // chain 0 done, chain 1 (3..5) partly
+  part[5] = one[5];                                               // after a hole: computed again
+  int called = 0;
+  const auto resumed =
+      orbit_diagram(compass(), o, {}, &part, [&](int, const OrbitDiagramColumn&) { ++called; }, two_threads);
+  EXPECT_EQ(called, 2 + 4);  // 4, 5 of chain 1 and all of chain 2
+  for (size_t i = 0; i < one.size(); ++i) EXPECT_EQ(resumed[i].step_time, one[i].step_time) << i;
+  o.chains = 11;
+  EXPECT_THROW(orbit_diagram(compass(), o), ConfigError);
 }

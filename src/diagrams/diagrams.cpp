@@ -2,10 +2,12 @@
 #include "stridemap/diagrams/diagrams.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -37,6 +39,9 @@ void check_orbit_diagram(const Config& config, const OrbitDiagramOptions& opt) {
   require_numeric_key("--param", opt.key);
   if (opt.n < 1) throw ConfigError("--n: must be at least 1");
   if (opt.record < 1 || opt.transient < 0) throw ConfigError("--record/--transient: must be positive");
+  if (opt.chains < 1 || opt.chains > opt.n)
+    throw ConfigError("--chains: " + std::to_string(opt.chains) + " is not in 1..--n (" + std::to_string(opt.n) + ")");
+  if (opt.chain_ramp < 1) throw ConfigError("orbit diagram: chain_ramp must be at least 1");
   // the range against the key's bounds
   for (double p : {opt.from, opt.to}) {
     Config probe = config;
@@ -44,56 +49,108 @@ void check_orbit_diagram(const Config& config, const OrbitDiagramOptions& opt) {
   }
 }
 
-std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitDiagramOptions& opt,
-                                              const Progress& progress, const std::vector<OrbitDiagramColumn>* done,
-                                              const std::function<void(const OrbitDiagramColumn&)>& on_column) {
-  check_orbit_diagram(config, opt);
-  std::unique_ptr<ReturnMap> map = make_return_map(config);
-  std::vector<OrbitDiagramColumn> out;
-  Eigen::VectorXd x = map->initial_state();
-  const int steps_per_eval = map->steps_per_evaluation();
-  int first = 0;
-  if (done && !done->empty()) {
-    out = *done;
-    first = static_cast<int>(std::min<size_t>(done->size(), size_t(opt.n)));
-    out.resize(first);
-    const OrbitDiagramColumn& last = out.back();
-    if (!last.fell && !last.state.empty()) x = last.state.back();
+OrbitChain orbit_chain_range(int n, int chains, int c) {
+  auto edge = [&](int k) { return static_cast<int>(static_cast<long long>(k) * n / chains); };
+  return {edge(c), edge(c + 1)};
+}
+
+namespace {
+// One column: the transient, then the recorded evaluations, from x (on return: the attractor's last
+// state if it walked, else the config's initial state, where the chain's next value starts).
+OrbitDiagramColumn orbit_column(ReturnMap& map, const OrbitDiagramOptions& opt, int i, Eigen::VectorXd& x) {
+  const double p = opt.n == 1 ? opt.from : opt.from + (opt.to - opt.from) * i / (opt.n - 1);
+  const int steps_per_eval = map.steps_per_evaluation();
+  map.set_parameter(opt.key, p);
+  OrbitDiagramColumn col;
+  col.parameter = p;
+  col.outcome = "walking";
+  Eigen::VectorXd y = x;
+  for (int k = 0; k < opt.transient + opt.record; ++k) {
+    const MapEvaluation ev = map.evaluate(y, false);
+    if (!ev.ok) {
+      col.fell = true;
+      col.outcome = outcome_name(ev.outcome);
+      break;
+    }
+    y = ev.x_next;
+    if (k >= opt.transient) {
+      col.step_time.push_back(ev.time / steps_per_eval);
+      col.step_length.push_back(ev.length / steps_per_eval);
+      col.state.push_back(y);
+    }
   }
-  for (int i = first; i < opt.n; ++i) {
-    const double p = opt.n == 1 ? opt.from : opt.from + (opt.to - opt.from) * i / (opt.n - 1);
-    map->set_parameter(opt.key, p);
-    OrbitDiagramColumn col;
-    col.parameter = p;
-    col.outcome = "walking";
-    Eigen::VectorXd y = x;
-    bool ok = true;
-    for (int k = 0; k < opt.transient + opt.record && ok; ++k) {
-      const MapEvaluation ev = map->evaluate(y, false);
+  if (!col.fell) {
+    const int d = count_distinct(col.step_time, opt.distinct_tolerance);
+    col.period = d > opt.record / 2 ? -1 : d;
+    x = y;  // the next value starts from this attractor
+  } else {
+    x = map.initial_state();
+  }
+  return col;
+}
+
+// Where a chain after the first starts: the sweep's own start (the config's initial state at `from`,
+// `transient` maps) carried to the chain's first value p in opt.chain_ramp values from..p, a quarter of
+// the transient at each, as a coarse slow sweep (after a fall: the initial state again, as the sweep).
+Eigen::VectorXd chain_start(ReturnMap& map, const OrbitDiagramOptions& opt, double p) {
+  Eigen::VectorXd x = map.initial_state();
+  for (int k = 0; k < opt.chain_ramp; ++k) {
+    map.set_parameter(opt.key, opt.from + (p - opt.from) * k / opt.chain_ramp);
+    const int maps = k == 0 ? opt.transient : std::max(1, opt.transient / 4);
+    for (int m = 0; m < maps; ++m) {
+      const MapEvaluation ev = map.evaluate(x, false);
       if (!ev.ok) {
-        ok = false;
-        col.fell = true;
-        col.outcome = outcome_name(ev.outcome);
+        x = map.initial_state();
         break;
       }
-      y = ev.x_next;
-      if (k >= opt.transient) {
-        col.step_time.push_back(ev.time / steps_per_eval);
-        col.step_length.push_back(ev.length / steps_per_eval);
-        col.state.push_back(y);
-      }
+      x = ev.x_next;
     }
-    if (ok) {
-      const int d = count_distinct(col.step_time, opt.distinct_tolerance);
-      col.period = d > opt.record / 2 ? -1 : d;
-      x = y;  // the next value starts from this attractor
-    } else {
-      x = map->initial_state();
-    }
-    if (on_column) on_column(col);
-    out.push_back(std::move(col));
-    if (progress) progress(i + 1, opt.n);
   }
+  return x;
+}
+}  // namespace
+
+std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitDiagramOptions& opt,
+                                              const Progress& progress, const std::vector<OrbitDiagramColumn>* done,
+                                              const std::function<void(int, const OrbitDiagramColumn&)>& on_column,
+                                              const OrbitDiagramShare& share) {
+  check_orbit_diagram(config, opt);
+  if (share.ranks < 1 || share.rank < 0 || share.rank >= share.ranks || (share.ranks > 1 && !share.merge))
+    throw std::invalid_argument("orbit_diagram: OrbitDiagramShare needs 0 <= rank < ranks and a merge");
+  std::vector<OrbitDiagramColumn> out(size_t(opt.n));
+  if (done)
+    for (size_t i = 0; i < std::min(done->size(), out.size()); ++i) out[i] = (*done)[i];
+  std::vector<int> mine;  // this process's chains
+  for (int c = share.rank; c < opt.chains; c += share.ranks) mine.push_back(c);
+  std::atomic<int> finished{0};
+  for (const OrbitDiagramColumn& col : out) finished += col.outcome.empty() ? 0 : 1;
+  WorkListOptions parallel;
+  parallel.threads = work_list_threads(static_cast<long>(mine.size()), std::max(1, share.threads));
+  if (progress) parallel.progress = [&](long, long) { progress(finished.load(), opt.n); };
+  run_work_list(
+      static_cast<long>(mine.size()),
+      [&](int) -> WorkItem {
+        std::shared_ptr<ReturnMap> map(make_return_map(config));
+        return [&, map](long k) {
+          const OrbitChain chain = orbit_chain_range(opt.n, opt.chains, mine[size_t(k)]);
+          Eigen::VectorXd x = map->initial_state();
+          int i = chain.first;
+          for (; i < chain.last && !out[size_t(i)].outcome.empty(); ++i) {  // read back: go on after them
+            const OrbitDiagramColumn& col = out[size_t(i)];
+            x = col.fell || col.state.empty() ? map->initial_state() : col.state.back();
+          }
+          if (i == chain.first && chain.first > 0)
+            x = chain_start(*map, opt, opt.from + (opt.to - opt.from) * chain.first / (opt.n - 1));
+          for (; i < chain.last; ++i) {
+            OrbitDiagramColumn col = orbit_column(*map, opt, i, x);
+            if (on_column) on_column(i, col);
+            out[size_t(i)] = std::move(col);
+            ++finished;
+          }
+        };
+      },
+      parallel);
+  if (share.ranks > 1) share.merge(out);
   return out;
 }
 

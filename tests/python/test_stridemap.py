@@ -149,6 +149,10 @@ def test_sweeps_equal_the_commands():
     o = stridemap.orbit_diagram(cfg, "ground.slope", 0.06, 0.09, n=4, transient=40, record=8)
     assert o["report"] == cli_json("orbit-diagram", path, "--param", "ground.slope", "--from", "0.06", "--to", "0.09",
                                    "--n", "4", "--transient", "40", "--record", "8")
+    o3 = stridemap.orbit_diagram(cfg, "ground.slope", 0.06, 0.09, n=4, transient=40, record=8, chains=2, threads=2)
+    assert o3["report"] == cli_json("orbit-diagram", path, "--param", "ground.slope", "--from", "0.06", "--to", "0.09",
+                                    "--n", "4", "--transient", "40", "--record", "8", "--chains", "2", "--threads", "1")
+    assert np.array_equal(o3["step_time"][:2], o["step_time"][:2])  # the first chain is the sweep's start
     c = stridemap.continue_(cfg, "ground.slope", 0.09, switch_pd=True)
     j = cli_json("continue", path, "--param", "ground.slope", "--to", "0.09", "--switch-pd")
     c["report"].pop("seconds"), j.pop("seconds")  # the run's duration

@@ -2,7 +2,10 @@
 //   orbit diagram   for each parameter value, iterate the map past its transient (warm-started from
 //                   the previous value's attractor, as a slow sweep would) and record the per-step
 //                   values (step time, step length, the post-impact state); the number of distinct
-//                   values is the period of the attracting gait (period-doubling cascades show up here);
+//                   values is the period of the attracting gait (period-doubling cascades show up here).
+//                   The values can be cut into chains, each a sweep of its own (started by a coarse sweep
+//                   from the range's start): the chains run in parallel (threads, MPI ranks) with the same
+//                   result for any count, since how the range is cut depends on the number of chains alone;
 //   stability map   on a grid of two parameters, the outcome of a fixed-point solve in each cell
 //                   (stable cycle / unstable cycle / no cycle / falls), its spectral radius and period;
 //                   rows are computed in order, the cells of a row in parallel, each warm-started from the
@@ -28,7 +31,22 @@ struct OrbitDiagramOptions {
   int transient = 400;   // map evaluations discarded at each value
   int record = 64;       // map evaluations recorded at each value
   double distinct_tolerance = 1e-6;  // values closer than this count as one (period detection)
+  // The n values cut into this many consecutive chains of nearly equal length (orbit_chain_range), each
+  // warm-started along itself, computed in parallel. 1: one sweep over the whole range (an attractor
+  // followed from `from`, hysteresis included). The first chain is the sweep's beginning; each later one
+  // starts where the sweep starts (the config's initial state at `from`, `transient` maps) carried to its
+  // first value by a coarse sweep of chain_ramp values with a quarter of the transient each, so it
+  // follows the sweep's attractor where that one's basin allows (it may still land on another attractor
+  // than the full sweep, e.g. inside a hysteresis loop).
+  int chains = 1;
+  int chain_ramp = 8;
 };
+
+// The values of chain c of `chains` over n values: [first, last) with first = c n / chains.
+struct OrbitChain {
+  int first = 0, last = 0;
+};
+OrbitChain orbit_chain_range(int n, int chains, int c);
 
 struct OrbitDiagramColumn {
   double parameter = 0.0;
@@ -41,15 +59,28 @@ struct OrbitDiagramColumn {
 
 using Progress = std::function<void(int done, int total)>;
 
-// Resuming: `done` holds columns finished by an earlier, interrupted run of the same sweep (the
-// first done->size() values); they are kept and the sweep goes on from the last one's attractor, so
-// the result equals an uninterrupted run. `on_column` is called as each new column is finished.
-// The checks orbit_diagram makes first (key, counts, range within the key's bounds): ConfigError.
+// Who computes which chains: this process the chains c with c % ranks == rank, on `threads` threads
+// (each with its own return map). Several processes (MPI; the library knows no MPI, the command supplies
+// `merge`): merge is then called with every column (those of the other ranks' chains empty: no outcome)
+// and must fill them in exactly as their ranks computed them.
+struct OrbitDiagramShare {
+  int threads = 1;
+  int rank = 0, ranks = 1;
+  std::function<void(std::vector<OrbitDiagramColumn>& columns)> merge;
+};
+
+// Resuming: `done` holds columns finished by an earlier, interrupted run of the same sweep, by value
+// index (at most n; a column with an empty outcome was not finished). Each chain keeps its leading run
+// of finished columns and goes on from the last one's attractor, so the result equals an uninterrupted
+// run. `on_column(index, column)` is called as each new column is finished, from the worker threads
+// (one call at a time per chain, chains concurrently: it must be thread-safe).
+// The checks orbit_diagram makes first (key, counts, chains, range within the key's bounds): ConfigError.
 void check_orbit_diagram(const Config& config, const OrbitDiagramOptions& opt);
-std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitDiagramOptions& opt,
-                                              const Progress& progress = {},
-                                              const std::vector<OrbitDiagramColumn>* done = nullptr,
-                                              const std::function<void(const OrbitDiagramColumn&)>& on_column = {});
+std::vector<OrbitDiagramColumn> orbit_diagram(
+    const Config& config, const OrbitDiagramOptions& opt, const Progress& progress = {},
+    const std::vector<OrbitDiagramColumn>* done = nullptr,
+    const std::function<void(int index, const OrbitDiagramColumn&)>& on_column = {},
+    const OrbitDiagramShare& share = {});
 
 struct GridAxis {
   std::string key;
