@@ -49,11 +49,14 @@ same_three chains orbit.csv orbit.json
 computed_by "$tmp/chains_2x1/orbit.json" 2 1 && computed_by "$tmp/chains_1x2/orbit.json" 1 2 && ok \
   || bad "orbit.json with chains does not record ranks x threads"
 # stopped by its budget under 2 ranks, each rank keeps the journal of its chains' columns; the rerun
-# resumes them and ends with the uninterrupted files
-"${mpi[@]}" "$bin" "${od[@]}" --chains 3 --threads 1 --out "$tmp/oc" --set budget.map_evaluations=400 >/dev/null 2>&1 \
-  && bad "2-rank orbit diagram with a tiny budget did not stop" || ok
-[ -s "$tmp/oc/.journal-orbit.jsonl.rank0of2" ] && [ -s "$tmp/oc/.journal-orbit.jsonl.rank1of2" ] \
-  && [ ! -e "$tmp/oc/orbit.csv" ] && ok || bad "budget-stopped orbit diagram kept no journal per rank"
+# resumes them and ends with the uninterrupted files. Budget 600 maps a rank: rank 0 (chains 0 and 2)
+# journals its first column after 116 and stops in chain 2 (at 623); rank 1 (chain 1: a ramp of 275,
+# then 2 x 116) is done by 507, unless rank 0 runs 1.5x faster and ends both first: only rank 0's
+# journal is required.
+"${mpi[@]}" "$bin" "${od[@]}" --chains 3 --threads 1 --out "$tmp/oc" --set budget.map_evaluations=600 >/dev/null 2>&1 \
+  && bad "2-rank orbit diagram with a small budget did not stop" || ok
+[ -s "$tmp/oc/.journal-orbit.jsonl.rank0of2" ] && [ ! -e "$tmp/oc/orbit.csv" ] && ok \
+  || bad "budget-stopped orbit diagram kept no journal of rank 0"
 "${mpi[@]}" "$bin" "${od[@]}" --chains 3 --threads 1 --out "$tmp/oc" >/dev/null 2>"$tmp/err" && grep -q "resumed" "$tmp/err" \
   && ok || bad "2-rank orbit rerun did not resume: $(head -c 300 "$tmp/err")"
 same_results "$tmp/chains_1x1/orbit.csv" "$tmp/oc/orbit.csv" && ok || bad "resumed 2-rank orbit diagram differs"
