@@ -33,10 +33,12 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "stridemap/hybrid/integrator.hpp"
 
@@ -162,6 +164,12 @@ class AdamsIntegrator final : public ModeIntegrator {
   static constexpr int kMaxCor = 3, kMaxNef = 7, kMxNef1 = 3, kSmallNef = 2, kMaxNcf = 10, kSmallNst = 10,
                        kLongWait = 10;
   static constexpr double kUround = std::numeric_limits<double>::epsilon();
+  // (1 / kThresh - kAddon)^L (1 + 1e-9) (prepare_next_step), L = 1 .. kQmax + 1
+  static double keep_step_bound(int L) {
+    double p = 1.0 + 1e-9;
+    for (int k = 0; k < L; ++k) p *= 1.0 / kThresh - kAddon;
+    return p;
+  }
 
   template <int M>
   void interpolate_array(const double (&z)[kQmax + 1][M], double t, double* y) const {
@@ -376,11 +384,43 @@ class AdamsIntegrator final : public ModeIntegrator {
 
   void predict() {
     tn_ += h_;
-    both([this](auto& z, int n) {
-      for (int k = 1; k <= q_; ++k)
-        for (int j = q_; j >= k; --j)
-          for (int i = 0; i < n; ++i) z[j - 1][i] += z[j][i];
-    });
+    predict_array(z_);
+    if constexpr (Sens) predict_array(zs_);
+  }
+  // The Nordsieck prediction z_j <- sum_{i >= j} C(i, j) z_i (the Pascal triangle of sums), two columns
+  // at a time with the q + 1 rows held in registers: q + 1 loads and stores a column pair instead of
+  // q (q + 1) / 2 (the stores bound the row-by-row form: ~40% of the sensitivities' step time).
+  template <int M>
+  void predict_array(double (&z)[kQmax + 1][M]) const {
+    predict_dispatch(z, std::make_integer_sequence<int, kQmax + 1>{});
+  }
+  template <int M, int... Q>
+  void predict_dispatch(double (&z)[kQmax + 1][M], std::integer_sequence<int, Q...>) const {
+    ((q_ == Q ? (predict_order<Q, M>(z), true) : false) || ...);
+  }
+  template <int Q, int M>
+  static void predict_order(double (&z)[kQmax + 1][M]) {
+    constexpr int kPairs = M / 2;
+    for (int c = 0; c < kPairs; ++c) predict_columns<Q, 2>(z, 2 * c);
+    if constexpr (M % 2 != 0) predict_columns<Q, 1>(z, M - 1);
+  }
+  template <int Q, int W, int M>
+  static inline __attribute__((always_inline)) void predict_columns(double (&z)[kQmax + 1][M], int c) {
+    double r[Q + 1][W];
+#pragma GCC unroll 16
+    for (int j = 0; j <= Q; ++j)
+#pragma GCC unroll 2
+      for (int w = 0; w < W; ++w) r[j][w] = z[j][c + w];
+#pragma GCC unroll 16
+    for (int k = 1; k <= Q; ++k)
+#pragma GCC unroll 16
+      for (int j = Q; j >= k; --j)
+#pragma GCC unroll 2
+        for (int w = 0; w < W; ++w) r[j - 1][w] += r[j][w];
+#pragma GCC unroll 16
+    for (int j = 0; j <= Q; ++j)
+#pragma GCC unroll 2
+      for (int w = 0; w < W; ++w) z[j][c + w] = r[j][w];
   }
   void restore(double saved_t) {
     tn_ = saved_t;
@@ -447,7 +487,23 @@ class AdamsIntegrator final : public ModeIntegrator {
     return sum;
   }
   // cvSetAdams: l (the corrector polynomial) and tq (error constants) from the step history.
+  // The coefficients depend on q, L, h and the step history tau_1..tau_{q-1} alone (tq_1 and tq_3 are
+  // updated only when qwait = 1): while those repeat, as they do while the step size stays put, the last
+  // ones are reused, unchanged to the bit (the O(q^2) recurrence and its ~25 divisions were a third of
+  // the step's own cost on the planar walkers).
+  bool coefficients_current() const {
+    if (q_ != coef_q_ || L_ != coef_L_ || h_ != coef_h_ || (qwait_ == 1 && !coef_qwait1_)) return false;
+    for (int j = 1; j < q_; ++j)
+      if (tau_[j] != coef_tau_[j]) return false;
+    return true;
+  }
   void set_coefficients() {
+    if (coefficients_current()) return;
+    coef_q_ = q_;
+    coef_L_ = L_;
+    coef_h_ = h_;
+    coef_qwait1_ = qwait_ == 1;
+    for (int j = 1; j < q_; ++j) coef_tau_[j] = tau_[j];
     if (q_ == 1) {
       l_[0] = l_[1] = tq_[1] = tq_[5] = 1.0;
       tq_[2] = 0.5;
@@ -576,23 +632,33 @@ class AdamsIntegrator final : public ModeIntegrator {
       eta_ = 1.0;
       return;
     }
-    const double etaq = 1.0 / (std::pow(kBias2 * dsm, 1.0 / L_) + kAddon);
     if (qwait_ != 0) {
-      eta_ = etaq;
       qprime_ = q_;
+      // eta_q = 1 / ((6 dsm)^(1/L) + 1e-6) below kThresh keeps the step: decided without the power
+      // where 6 dsm is above (1 / kThresh - 1e-6)^L by more than the power's rounding (most steps)
+      if (kBias2 * dsm > keep_step_bound(L_)) {
+        eta_ = 1.0;
+        hprime_ = h_;
+        return;
+      }
+      eta_ = 1.0 / (std::pow(kBias2 * dsm, 1.0 / L_) + kAddon);
       set_eta();
       return;
     }
+    // The order-selection step: the three candidates' etas (q - 1, q, q + 1; an absent one is 0), each
+    // eta = 1 / (base^(1/L) + 1e-6) for its own base and L. When every base clears its bound, all are
+    // below kThresh and the step and order are kept, without the powers.
     qwait_ = 2;
-    double etaqm1 = 0.0, etaqp1 = 0.0;
+    double base_m1 = -1.0, base_p1 = -1.0;  // < 0: no such candidate
     if (q_ > 1) {
       double ddn = wrms(z_[q_]) * tq_[1];
       if constexpr (Sens)  // compiled only where zs_ holds N x N sensitivities
         if (errcon_s_) ddn = std::max(ddn, wrms_s(zs_[q_]) * tq_[1]);
-      etaqm1 = 1.0 / (std::pow(kBias1 * ddn, 1.0 / q_) + kAddon);
+      base_m1 = kBias1 * ddn;
     }
     if (q_ != qmax_ && saved_tq5_ != 0.0) {
-      const double cquot = (tq_[5] / saved_tq5_) * std::pow(h_ / tau_[2], L_);
+      const double ratio = h_ / tau_[2];  // 1 while the step size stays put: pow(1, L) is exactly 1
+      const double cquot = (tq_[5] / saved_tq5_) * (ratio == 1.0 ? 1.0 : std::pow(ratio, L_));
       double d[N];
       for (int i = 0; i < N; ++i) d[i] = acor_[i] - cquot * z_[qmax_][i];
       double dup = wrms(d) * tq_[3];
@@ -602,8 +668,19 @@ class AdamsIntegrator final : public ModeIntegrator {
           for (int k = 0; k < NS; ++k) ds[k] = acors_[k] - cquot * zs_[qmax_][k];
           dup = std::max(dup, wrms_s(ds) * tq_[3]);
         }
-      etaqp1 = 1.0 / (std::pow(kBias3 * dup, 1.0 / (L_ + 1)) + kAddon);
+      base_p1 = kBias3 * dup;
     }
+    const double base_q = kBias2 * dsm;
+    if (base_q > keep_step_bound(L_) && (base_m1 < 0.0 || base_m1 > keep_step_bound(q_)) &&
+        (base_p1 < 0.0 || base_p1 > keep_step_bound(L_ + 1))) {
+      eta_ = 1.0;
+      qprime_ = q_;
+      hprime_ = h_;
+      return;
+    }
+    const double etaq = 1.0 / (std::pow(base_q, 1.0 / L_) + kAddon);
+    const double etaqm1 = base_m1 < 0.0 ? 0.0 : 1.0 / (std::pow(base_m1, 1.0 / q_) + kAddon);
+    const double etaqp1 = base_p1 < 0.0 ? 0.0 : 1.0 / (std::pow(base_p1, 1.0 / (L_ + 1)) + kAddon);
     const double etam = std::max(etaqm1, std::max(etaq, etaqp1));
     if (etam < kThresh) {
       eta_ = 1.0;
@@ -718,6 +795,10 @@ class AdamsIntegrator final : public ModeIntegrator {
   double ewts_[NS], acors_[NS], jac_buf_[Sens ? N * N : 1];
   double acnrm_s_ = 0.0;
   double l_[kQmax + 1] = {0.0}, tq_[6] = {0.0}, tau_[kQmax + 2] = {0.0};
+  // the inputs of the last set_coefficients (coefficients_current)
+  double coef_h_ = 0.0, coef_tau_[kQmax + 2] = {0.0};
+  int coef_q_ = 0, coef_L_ = 0;
+  bool coef_qwait1_ = false;
   double tn_ = 0.0, h_ = 0.0, hscale_ = 0.0, hprime_ = 0.0, eta_ = 1.0, etamax_ = kEtaMx1, rl1_ = 1.0,
          acnrm_ = 0.0, saved_tq5_ = 0.0;
   int q_ = 1, L_ = 2, qprime_ = 1, qwait_ = 2;
