@@ -11,6 +11,11 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)  # a launcher given by ha
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# Nothing here reads errno after a math function, so sin, cos and sqrt may be treated as pure: the
+# compiler then computes the trigonometry a vector field shares between M, C and g once instead of once
+# per term (the same values, bit for bit). Applies to everything built here, not to users' builds.
+add_compile_options(-fno-math-errno)
+
 option(STRIDEMAP_BUILD_TESTS "Build the test suite" ON)
 option(STRIDEMAP_BUILD_BENCH "Build the benchmarks" ON)
 # Sanitized build (.ci/run-sanitized, clang): e.g. -DSTRIDEMAP_SANITIZE=address,undefined. Applies to
