@@ -173,6 +173,10 @@ class AdamsIntegrator final : public ModeIntegrator {
 
   template <int M>
   void interpolate_array(const double (&z)[kQmax + 1][M], double t, double* y) const {
+    if (t == tn_) {  // the step's end, where every step checks the event functions: the polynomial is z_0
+      std::memcpy(y, z[0], sizeof(double) * M);
+      return;
+    }
     const double s = (t - tn_) / h_;
     for (int i = 0; i < M; ++i) y[i] = z[q_][i];
     for (int j = q_ - 1; j >= 0; --j)
