@@ -141,8 +141,7 @@ int run_orbit_diagram(const CommonOptions& o, const OrbitDiagramOptions& opt, in
   check_orbit_diagram(c, opt);
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // the chains are what runs in parallel: this process's share of them, at most
-  const int my_chains = (opt.chains - std::min(mpi.rank(), opt.chains) + mpi.size() - 1) / mpi.size();
-  threads = std::max(1, std::min(threads, my_chains));
+  threads = std::max(1, std::min(threads, orbit_chains_here(opt.chains, mpi.rank(), mpi.size())));
   // created, writable and ours before the journal is read or any column computed
   mpi.prepare_output(out_dir);
   std::ostringstream args;

@@ -49,16 +49,20 @@ void check_orbit_diagram(const Config& config, const OrbitDiagramOptions& opt) {
   }
 }
 
+int orbit_chains_here(int chains, int rank, int ranks) { return rank < chains ? (chains - rank + ranks - 1) / ranks : 0; }
+
 OrbitChain orbit_chain_range(int n, int chains, int c) {
   auto edge = [&](int k) { return static_cast<int>(static_cast<long long>(k) * n / chains); };
   return {edge(c), edge(c + 1)};
 }
 
 namespace {
+double orbit_value(const OrbitDiagramOptions& opt, int i) { return GridAxis{opt.key, opt.from, opt.to, opt.n}.value(i); }
+
 // One column: the transient, then the recorded evaluations, from x (on return: the attractor's last
 // state if it walked, else the config's initial state, where the chain's next value starts).
 OrbitDiagramColumn orbit_column(ReturnMap& map, const OrbitDiagramOptions& opt, int i, Eigen::VectorXd& x) {
-  const double p = opt.n == 1 ? opt.from : opt.from + (opt.to - opt.from) * i / (opt.n - 1);
+  const double p = orbit_value(opt, i);
   const int steps_per_eval = map.steps_per_evaluation();
   map.set_parameter(opt.key, p);
   OrbitDiagramColumn col;
@@ -140,7 +144,7 @@ std::vector<OrbitDiagramColumn> orbit_diagram(const Config& config, const OrbitD
             x = col.fell || col.state.empty() ? map->initial_state() : col.state.back();
           }
           if (i == chain.first && chain.first > 0)
-            x = chain_start(*map, opt, opt.from + (opt.to - opt.from) * chain.first / (opt.n - 1));
+            x = chain_start(*map, opt, orbit_value(opt, chain.first));
           for (; i < chain.last; ++i) {
             OrbitDiagramColumn col = orbit_column(*map, opt, i, x);
             if (on_column) on_column(i, col);

@@ -47,6 +47,8 @@ struct OrbitChain {
   int first = 0, last = 0;
 };
 OrbitChain orbit_chain_range(int n, int chains, int c);
+// How many of the chains the process `rank` of `ranks` computes (OrbitDiagramShare: c % ranks == rank).
+int orbit_chains_here(int chains, int rank, int ranks);
 
 struct OrbitDiagramColumn {
   double parameter = 0.0;
