@@ -203,9 +203,11 @@ class AdamsIntegrator final : public ModeIntegrator {
     if constexpr (Sens)
       for (int k = 0; k < NS; ++k) ewts_[k] = 1.0 / (rtol_ * std::abs(zs_[0][k]) + atol_);
   }
-  double wrms(const double* v) const { return wrms_n<N>(v, ewt_); }
+  double wrms(const double* v) const { return std::sqrt(sum_squares_n<N>(v, ewt_) / N); }
   // the sensitivities' norm: CVODES's cvSensNorm (the largest column norm)
-  double wrms_s(const double* v) const {
+  double wrms_s(const double* v) const { return std::sqrt(sum_squares_s(v) / N); }
+  // N wrms_s(v)^2: the largest column's sum of squares
+  double sum_squares_s(const double* v) const {
     double m = 0.0;
     for (int c = 0; c < N; ++c) {
       double s = 0.0;
@@ -215,17 +217,38 @@ class AdamsIntegrator final : public ModeIntegrator {
       }
       m = std::max(m, s);
     }
-    return std::sqrt(m / N);
+    return m;
   }
   template <int M>
-  static double wrms_n(const double* v, const double* w) {
+  static double sum_squares_n(const double* v, const double* w) {
     double s = 0.0;
     for (int i = 0; i < M; ++i) {
       const double a = v[i] * w[i];
       s += a * a;
     }
-    return std::sqrt(s / M);
+    return s;
   }
+  // cvNlsFunctional's convergence test, del min(1, crate) <= tq4 with crate = max(0.3 crate,
+  // del / delp), decided on sq = N del^2 (sum_squares) by multiplications alone, so that a correction's
+  // decision waits on no square root or division (equal to the test on del but at exact ties).
+  struct CorrectorTest {
+    double bound;         // N tq4^2
+    double crate2 = 1.0;  // crate^2
+    double prev = 0.0;    // the last iteration's sq
+    bool converged(int m, double sq) {
+      if (m == 0) return sq <= bound;
+      const double a = kCrDown * kCrDown * crate2;  // min(1, max(a, sq / prev)) sq <= bound
+      const bool conv = sq <= bound || (a * sq <= bound && sq * sq <= bound * prev);
+      crate2 = std::max(a, sq / prev);
+      return conv;
+    }
+    // after iteration m - 1 failed: stop when out of iterations or diverging (del > 2 delp)
+    bool give_up(int m, double sq) {
+      const bool stop = m == kMaxCor || (m >= 2 && sq > kRDiv * kRDiv * prev);
+      prev = sq;
+      return stop;
+    }
+  };
   // zs_[1] = h J(t, y) S for the S of zs_[0] (the start and an order-1 reload)
   bool load_sensitivity_slope(double t, const double* y) {
     if constexpr (Sens) {
@@ -552,7 +575,7 @@ class AdamsIntegrator final : public ModeIntegrator {
     ++stats_.rhs_evals;
     if (r != 0) return r < 0 ? -1 : 2;
     for (int i = 0; i < N; ++i) acor_[i] = 0.0;
-    double crate = 1.0, delp = 0.0;
+    CorrectorTest test{N * tq_[4] * tq_[4]};
     for (int m = 0;; ) {
       double d[N];
       for (int i = 0; i < N; ++i) {
@@ -560,17 +583,13 @@ class AdamsIntegrator final : public ModeIntegrator {
         y_[i] = z_[0][i] + corr[i];
         d[i] = corr[i] - acor_[i];
       }
-      const double del = wrms(d);
+      const double sq = sum_squares_n<N>(d, ewt_);
       for (int i = 0; i < N; ++i) acor_[i] = corr[i];
-      if (m > 0) crate = std::max(kCrDown * crate, del / delp);
-      const double dcon = del * std::min(1.0, crate) / tq_[4];
-      if (dcon <= 1.0) {
-        acnrm_ = m == 0 ? del : wrms(acor_);
+      if (test.converged(m, sq)) {
+        acnrm_ = m == 0 ? std::sqrt(sq / N) : wrms(acor_);
         return 0;
       }
-      ++m;
-      if (m == kMaxCor || (m >= 2 && del > kRDiv * delp)) return 1;
-      delp = del;
+      if (test.give_up(++m, sq)) return 1;
       r = rhs_(tn_, y_, f, ud_);
       ++stats_.rhs_evals;
       if (r != 0) return r < 0 ? -1 : 2;
@@ -585,7 +604,7 @@ class AdamsIntegrator final : public ModeIntegrator {
       ++stats_.jac_evals;
       if (r != 0) return r < 0 ? -1 : 2;
       double S[NS], f[NS], d[NS];
-      double crate = 1.0, delp = 0.0;
+      CorrectorTest test{N * tq_[4] * tq_[4]};
       for (int m = 0;;) {
         multiply(jac_buf_, m == 0 ? zs_[0] : S, f);  // the first iterate is the prediction
         ++stats_.sens_rhs_evals;
@@ -595,16 +614,12 @@ class AdamsIntegrator final : public ModeIntegrator {
           d[k] = m == 0 ? corr : corr - acors_[k];
           acors_[k] = corr;
         }
-        const double del = wrms_s(d);
-        if (m > 0) crate = std::max(kCrDown * crate, del / delp);
-        const double dcon = del * std::min(1.0, crate) / tq_[4];
-        if (dcon <= 1.0) {
-          acnrm_s_ = m == 0 ? del : wrms_s(acors_);
+        const double sq = sum_squares_s(d);
+        if (test.converged(m, sq)) {
+          acnrm_s_ = m == 0 ? std::sqrt(sq / N) : wrms_s(acors_);
           return 0;
         }
-        ++m;
-        if (m == kMaxCor || (m >= 2 && del > kRDiv * delp)) return 1;
-        delp = del;
+        if (test.give_up(++m, sq)) return 1;
       }
     }
     return 0;
@@ -720,21 +735,23 @@ class AdamsIntegrator final : public ModeIntegrator {
     return dirs_[i] == 0 || dirs_[i] * ga < 0.0;
   }
   bool find_root(double thi, const double* ghi_in) {
-    double ghi[NR], gmid[NR], ymid[N];
-    for (int i = 0; i < NR; ++i) ghi[i] = ghi_in[i];
-    double tlo = tlo_, glo[NR];
-    for (int i = 0; i < NR; ++i) glo[i] = glo_[i];
+    // the usual step has no crossing: it is found on the caller's values, element by element (copying
+    // them first, in 16-byte loads of the event function's 8-byte stores, stalled the step)
     int imax = -1;
     double maxfrac = 0.0;
     for (int i = 0; i < NR; ++i)
-      if (crossed(i, glo[i], ghi[i])) {
-        const double frac = std::abs(ghi[i] / (ghi[i] - glo[i]));
+      if (crossed(i, glo_[i], ghi_in[i])) {
+        const double frac = std::abs(ghi_in[i] / (ghi_in[i] - glo_[i]));
         if (imax < 0 || frac > maxfrac) {
           maxfrac = frac;
           imax = i;
         }
       }
     if (imax < 0) return false;
+    double ghi[NR], gmid[NR], ymid[N];
+    for (int i = 0; i < NR; ++i) ghi[i] = ghi_in[i];
+    double tlo = tlo_, glo[NR];
+    for (int i = 0; i < NR; ++i) glo[i] = glo_[i];
     const double ttol = (std::abs(tn_) + std::abs(h_)) * kUround * 100.0;
     double alpha = 1.0;
     int side = 0, sideprev = -1;  // which end moved last (1: thi, 2: tlo)
