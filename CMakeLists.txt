@@ -148,8 +148,10 @@ if(STRIDEMAP_STATIC_DEPS AND TARGET SUNDIALS::cvodes_static AND TARGET SUNDIALS:
   # The stridemap program alone (target property STRIDEMAP_STANDALONE) also takes the C++ runtime,
   # libgcc, the Fortran runtime, OpenMP, glog and gflags as archives: each shared library costs its
   # start (libstdc++ alone 1.4 ms of an idle machine's 2.9 ms for a hello world), and these are all of
-  # them but METIS (no archive), libunwind (its archive is not position-independent), libm and libc.
-  # Tests, benchmarks and a user's programs keep the shared runtimes. Not in a sanitized build.
+  # them but METIS (no archive), libunwind (its archive is not position-independent), libm and libc;
+  # those two are then not loaded at start either: apps/start_libraries.cpp opens METIS on its first
+  # call and serves glog's four libunwind calls by libgcc's unwinder. Tests, benchmarks and a user's
+  # programs keep the shared runtimes and both libraries. Not in a sanitized build.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT STRIDEMAP_SANITIZE)
     set(found ON)
     foreach(n gfortran quadmath gomp gcc_eh)  # the compiler's own archives
@@ -161,10 +163,9 @@ if(STRIDEMAP_STATIC_DEPS AND TARGET SUNDIALS::cvodes_static AND TARGET SUNDIALS:
     endforeach()
     find_library(STRIDEMAP_GLOG_A NAMES libglog.a)
     find_library(STRIDEMAP_GFLAGS_A NAMES libgflags.a)
-    find_library(STRIDEMAP_UNWIND_SO NAMES libunwind.so.8 unwind)
-    if(found AND STRIDEMAP_GLOG_A AND STRIDEMAP_GFLAGS_A AND STRIDEMAP_UNWIND_SO)
+    if(found AND STRIDEMAP_GLOG_A AND STRIDEMAP_GFLAGS_A)
       set(STRIDEMAP_RUNTIME_ARCHIVES ${rt_gfortran} ${rt_quadmath} ${rt_gomp} ${STRIDEMAP_GLOG_A}
-                                     ${STRIDEMAP_GFLAGS_A} ${rt_gcc_eh} ${STRIDEMAP_UNWIND_SO})
+                                     ${STRIDEMAP_GFLAGS_A} ${rt_gcc_eh})
     endif()
   endif()
   get_target_property(ceres_deps Ceres::ceres INTERFACE_LINK_LIBRARIES)
@@ -201,14 +202,18 @@ if(STRIDEMAP_STATIC_DEPS AND TARGET SUNDIALS::cvodes_static AND TARGET SUNDIALS:
     endif()
     list(APPEND deps "$<${shared_runtimes}:gfortran>" "$<${shared_runtimes}:gomp>")
     if(STRIDEMAP_RUNTIME_ARCHIVES)
-      # glog's archive before libgcc_eh's and then libunwind's shared object: libgcc's unwinder (one
-      # object defining every _Unwind_* function) takes them all, libunwind serves glog's stack trace
-      # only (see above)
+      # glog's archive before libgcc_eh's: libgcc's unwinder (one object defining every _Unwind_*
+      # function) takes them all, for C++ throws and for glog's stack trace (see above)
       foreach(a ${STRIDEMAP_RUNTIME_ARCHIVES})
         list(APPEND deps "$<${alone}:${a}>")
       endforeach()
     endif()
-    list(APPEND deps "$<${exe}:${STRIDEMAP_METIS}>" "$<${exe}:rt>")
+    set(metis_linked "${exe}")  # the program opens METIS itself (apps/start_libraries.cpp)
+    if(STRIDEMAP_RUNTIME_ARCHIVES)
+      set(metis_linked "$<AND:${exe},$<NOT:${alone}>>")
+      set(STRIDEMAP_START_LIBRARIES ON)
+    endif()
+    list(APPEND deps "$<${metis_linked}:${STRIDEMAP_METIS}>" "$<${exe}:rt>")
     set(STRIDEMAP_STANDALONE_LINK_OPTIONS "$<${alone}:-static-libstdc++;-static-libgcc>")
     set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${deps}")
   endif()
@@ -290,6 +295,9 @@ endif()
 # Only the libraries a symbol is taken from are loaded at start; the runtimes as archives (above).
 target_link_options(stridemap_cli PRIVATE -Wl,--as-needed ${STRIDEMAP_STANDALONE_LINK_OPTIONS})
 set_target_properties(stridemap_cli PROPERTIES STRIDEMAP_STANDALONE ON)
+if(STRIDEMAP_START_LIBRARIES)
+  target_sources(stridemap_cli PRIVATE apps/start_libraries.cpp)
+endif()
 
 # The Python module (python/): built when pybind11 is found (.ci/install-deps installs it). Its
 # shared object links the static library, which is then compiled position-independent. Not in a

@@ -33,6 +33,14 @@ add_executable(stridemap_control_tests test_controllers.cpp)
 target_link_libraries(stridemap_control_tests PRIVATE stridemap GTest::gtest_main)
 gtest_discover_tests(stridemap_control_tests DISCOVERY_TIMEOUT 60)
 
+# The program's own METIS opener and libunwind calls (apps/start_libraries.cpp), linked as in the
+# program: without libmetis and libunwind.
+if(STRIDEMAP_START_LIBRARIES)
+  add_executable(stridemap_start_libraries_tests test_start_libraries.cpp ${PROJECT_SOURCE_DIR}/apps/start_libraries.cpp)
+  target_link_libraries(stridemap_start_libraries_tests PRIVATE GTest::gtest_main ${CMAKE_DL_LIBS})
+  gtest_discover_tests(stridemap_start_libraries_tests DISCOVERY_TIMEOUT 60)
+endif()
+
 # The command line as a user meets it (help, JSON keys, bad input, labelled failures).
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:stridemap_cli> ${PROJECT_SOURCE_DIR}/data)
 # Bad command-line values and unsafe outputs: exit 2 naming the cause, nothing written (issue 16).
