@@ -577,13 +577,15 @@ class AdamsIntegrator final : public ModeIntegrator {
     for (int i = 0; i < N; ++i) acor_[i] = 0.0;
     CorrectorTest test{N * tq_[4] * tq_[4]};
     for (int m = 0;; ) {
-      double d[N];
+      // the norm's sum taken as the differences are formed (sum_squares_n's order): stored and read
+      // back, 8-byte stores under 16-byte loads, they stalled the step
+      double sq = 0.0;
       for (int i = 0; i < N; ++i) {
         corr[i] = rl1_ * (h_ * f[i] - z_[1][i]);
         y_[i] = z_[0][i] + corr[i];
-        d[i] = corr[i] - acor_[i];
+        const double a = (corr[i] - acor_[i]) * ewt_[i];
+        sq += a * a;
       }
-      const double sq = sum_squares_n<N>(d, ewt_);
       for (int i = 0; i < N; ++i) acor_[i] = corr[i];
       if (test.converged(m, sq)) {
         acnrm_ = m == 0 ? std::sqrt(sq / N) : wrms(acor_);
@@ -603,18 +605,23 @@ class AdamsIntegrator final : public ModeIntegrator {
       const int r = jac_(tn_, y_, jac_buf_, ud_);
       ++stats_.jac_evals;
       if (r != 0) return r < 0 ? -1 : 2;
-      double S[NS], f[NS], d[NS];
+      double S[NS], f[NS];
       CorrectorTest test{N * tq_[4] * tq_[4]};
       for (int m = 0;;) {
         multiply(jac_buf_, m == 0 ? zs_[0] : S, f);  // the first iterate is the prediction
         ++stats_.sens_rhs_evals;
-        for (int k = 0; k < NS; ++k) {
-          const double corr = rl1_ * (h_ * f[k] - zs_[1][k]);
-          S[k] = zs_[0][k] + corr;
-          d[k] = m == 0 ? corr : corr - acors_[k];
-          acors_[k] = corr;
+        double sq = 0.0;  // sum_squares_s, taken as the differences are formed (as in correct())
+        for (int c = 0; c < N; ++c) {
+          double col = 0.0;
+          for (int k = c * N; k < (c + 1) * N; ++k) {
+            const double corr = rl1_ * (h_ * f[k] - zs_[1][k]);
+            S[k] = zs_[0][k] + corr;
+            const double a = (m == 0 ? corr : corr - acors_[k]) * ewts_[k];
+            acors_[k] = corr;
+            col += a * a;
+          }
+          sq = std::max(sq, col);
         }
-        const double sq = sum_squares_s(d);
         if (test.converged(m, sq)) {
           acnrm_s_ = m == 0 ? std::sqrt(sq / N) : wrms_s(acors_);
           return 0;
