@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <unordered_map>
 
 #include "stridemap/config/keys.hpp"
 
@@ -24,9 +26,15 @@ const std::vector<ParamSpec>& parameter_table() {
 }
 
 const ParamSpec* find_parameter(const std::string& key) {
-  for (const ParamSpec& p : parameter_table())
-    if (p.key == key) return &p;
-  return nullptr;
+  // an index over the table, built once with it: a scenario reads dozens of keys, and continuation
+  // builds one at every parameter value it evaluates
+  static const std::unordered_map<std::string_view, const ParamSpec*> index = [] {
+    std::unordered_map<std::string_view, const ParamSpec*> m;
+    for (const ParamSpec& p : parameter_table()) m.emplace(p.key, &p);
+    return m;
+  }();
+  const auto it = index.find(key);
+  return it == index.end() ? nullptr : it->second;
 }
 
 namespace {

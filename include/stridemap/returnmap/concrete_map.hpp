@@ -50,9 +50,12 @@ class ConcreteMap final : public ReturnMap {
   void set_parameter(const std::string& key, double value) override {
     const IntegratorOptions keep = sc_.integrator;
     config_.set_value(key, value);
-    rebuild();
+    sc_ = build_scenario(config_);
     sc_.integrator = keep;
-    sim_ = std::make_unique<HybridSimulator<System>>(scenario_system<System>(sc_), sc_.integrator);
+    // the new system in the same simulator: a run starts from the system and the options alone, so
+    // this is a new simulator's result without allocating its integrators again (continuation sets
+    // the parameter three times per evaluation with dF/dp)
+    sim_->system() = scenario_system<System>(sc_);
   }
   double parameter(const std::string& key) const override { return config_.number(key); }
 
