@@ -117,6 +117,7 @@ json point_to_json(const BranchPoint& p) {
   j["step_lengths"] = p.step_lengths;
   j["events"] = p.events;
   j["label"] = p.label;
+  j["dF_dp"] = vec(p.parameter_derivative);
   return j;
 }
 
@@ -135,6 +136,7 @@ BranchPoint point_from_json(const json& j) {
   if (j.contains("step_lengths")) p.step_lengths = j.at("step_lengths").get<std::vector<double>>();  // older journals: none
   p.events = j.at("events").get<std::string>();
   p.label = j.at("label").get<std::string>();
+  if (j.contains("dF_dp")) p.parameter_derivative = vec(j.at("dF_dp"));  // older journals: none
   return p;
 }
 

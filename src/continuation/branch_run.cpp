@@ -132,7 +132,8 @@ bool BranchRun::find_start(std::string* reason) {
     return false;
   }
   x0_ = r.x;
-  const ParametricEvaluation ev = family_->evaluate(x0_, p0_, true);
+  ParametricEvaluation ev = family_->evaluate_x(x0_, p0_, false);
+  if (ev.ok) family_->add_parameter_derivative(x0_, p0_, ev);
   if (ev.ok && ev.F_p.cwiseAbs().maxCoeff() == 0.0)
     throw ConfigError("--param " + opt_.key + ": does not affect the " + map_->model_type() +
                       " model (the return map does not change with it)");

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 namespace stridemap {
 
@@ -31,30 +32,64 @@ Vec join(const Vec& x, double p, double sigma) {
 // Newton on [G(x, p); c^T u - d] = 0, G(x, p) = F(x, p) - x, p = sigma u_n, with the bordered Jacobian
 // [G_x sigma G_p; c^T]. With a finite p_fixed, p is kept exactly at that value and (F_x - I) dx = -G is
 // solved instead (targets and bounds are hit bit for bit).
+// G_x is the map's at every iterate. G_p = F_p costs two parameter-shifted maps: the first iterate uses
+// F_p_guess where one is given (extrapolated along the branch from the previous points' F_p, or
+// interpolated between a bracket's ends), the later iterates their own. A guessed step that does not
+// cut the residual tenfold (a good guess cuts it several hundredfold, as its own F_p does) is taken
+// again from the first iterate with its own F_p. The accepted point keeps the previous iterate's F_p,
+// one update away, for its tangent (its own where it is the first iterate).
 CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, double sigma, const NewtonOptions& opt,
-                      Branch* stats, double p_fixed = std::numeric_limits<double>::quiet_NaN()) {
+                      Branch* stats, double p_fixed = std::numeric_limits<double>::quiet_NaN(),
+                      Vec F_p_guess = Vec()) {
   const int n = F.dim();
   const bool fixed = std::isfinite(p_fixed);
   CorrectedPoint r;
   if (stats) ++stats->corrections;
   double g_prev = std::numeric_limits<double>::infinity();
+  Vec F_p_previous;  // computed at the previous iterate
+  struct Kept {      // the first iterate, while its step used the guess
+    Vec u;
+    ParametricEvaluation ev;
+    double g = 0.0;
+  };
+  std::unique_ptr<Kept> first;
   for (int it = 0;; ++it) {
-    const double p = fixed ? p_fixed : sigma * u[n];
-    ParametricEvaluation ev = F.evaluate(u.head(n), p, true);
+    double p = fixed ? p_fixed : sigma * u[n];
+    ParametricEvaluation ev = F.evaluate_x(u.head(n), p, true);
     if (stats) ++stats->map_evaluations;
+    auto failed = [&](const ParametricEvaluation& e) {
+      r.x = u.head(n);
+      r.p = p;
+      r.iterations = it;
+      r.failure = e.outcome;
+      r.detail = e.detail;
+      return r;
+    };
+    if (!ev.ok && !first) return failed(ev);
+    double g = ev.ok ? (ev.value - u.head(n)).cwiseAbs().maxCoeff() : std::numeric_limits<double>::infinity();
+    if (first) {
+      if (!(g <= 0.1 * first->g)) {  // the guessed step failed: the first iterate again, with its own F_p
+        u = std::move(first->u);
+        ev = std::move(first->ev);
+        g = first->g;
+        g_prev = std::numeric_limits<double>::infinity();
+        p = sigma * u[n];
+      }
+      first.reset();
+    }
     r.x = u.head(n);
     r.p = p;
     r.iterations = it;
-    if (!ev.ok) {
-      r.failure = ev.outcome;
-      r.detail = ev.detail;
-      return r;
-    }
     const Vec G = ev.value - u.head(n);
     const double constraint = fixed ? 0.0 : c.dot(u) - d;
-    const double g = G.cwiseAbs().maxCoeff();
     const bool at_noise_floor = g <= opt.noise_tolerance && g > 0.5 * g_prev;
     if ((g <= opt.tolerance || at_noise_floor) && std::abs(constraint) <= 1e-12 * (1.0 + std::abs(d))) {
+      if (F_p_previous.size()) {
+        ev.F_p = std::move(F_p_previous);
+      } else {
+        F.add_parameter_derivative(u.head(n), p, ev);
+        if (!ev.ok) return failed(ev);
+      }
       r.ok = true;
       r.at = std::move(ev);
       return r;
@@ -71,11 +106,24 @@ CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, double si
     } else {
       Mat J(n + 1, n + 1);
       J.topLeftCorner(n, n) = ev.F_x - Mat::Identity(n, n);
-      J.topRightCorner(n, 1) = sigma * ev.F_p;
       J.row(n) = c.transpose();
       Vec res(n + 1);
       res << G, constraint;
-      du = J.fullPivLu().solve(-res);
+      const bool guessed = it == 0 && F_p_guess.size() == n;
+      if (guessed) {
+        J.topRightCorner(n, 1) = sigma * F_p_guess;
+        du = J.fullPivLu().solve(-res);
+      }
+      if (!guessed || !du.allFinite() || du.cwiseAbs().maxCoeff() > opt.max_correction) {
+        F.add_parameter_derivative(u.head(n), p, ev);
+        if (!ev.ok) return failed(ev);
+        F_p_previous = ev.F_p;
+        J.topRightCorner(n, 1) = sigma * ev.F_p;
+        du = J.fullPivLu().solve(-res);
+      } else {
+        first.reset(new Kept{u, std::move(ev), g});
+      }
+      F_p_guess.resize(0);
     }
     if (!du.allFinite() || du.cwiseAbs().maxCoeff() > opt.max_correction) {
       r.failure = "newton";
@@ -84,6 +132,14 @@ CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, double si
     }
     u += du;
   }
+}
+
+// Whether a guessed F_p may start the corrector near point a: G_x = F_x - I amplifies F_p's error by
+// up to 1 / min |mu - 1| over the multipliers, so not near a fold or a branch point.
+bool F_p_guess_safe(const BranchPoint& a) {
+  for (const Multiplier& m : a.floquet.multipliers)
+    if (std::abs(m.value - 1.0) < 0.2) return false;
+  return a.parameter_derivative.size() > 0;
 }
 
 // Unit tangent from [G_x sigma G_p; t_prev^T] t = e_{n+1}: orthogonal to the residual's gradient, same
@@ -164,7 +220,11 @@ struct Interval {
   }
   CorrectedPoint at(double s) {
     const Vec guess = ua + (s / sb) * (ub - ua);
-    return newton(F, guess, ta, ta.dot(ua) + s, opt.parameter_scale, opt.newton, &stats);
+    Vec F_p;
+    if (F_p_guess_safe(a) && F_p_guess_safe(b))
+      F_p = a.parameter_derivative + (s / sb) * (b.parameter_derivative - a.parameter_derivative);
+    return newton(F, guess, ta, ta.dot(ua) + s, opt.parameter_scale, opt.newton, &stats,
+                  std::numeric_limits<double>::quiet_NaN(), F_p);
   }
   double p_tolerance(double p) const { return opt.locate_tolerance * std::max(std::abs(p), 1e-3); }
 };
@@ -380,6 +440,27 @@ StepOutcome step(ParametricMap& F, const BranchPoint& a, const ContinuationOptio
   std::string failure, detail;
   bool map_failure = false;
   StepOutcome out;
+  // F_p at the predicted point ua + ds ta, extrapolated from this point's and the previous ones' (empty
+  // without two: the corrector computes its own)
+  const size_t m = br.points.size();
+  auto usable = [&](size_t back) {  // the point `back` before a, smooth with it and with its F_p
+    return m > back && br.points[m - 1 - back].parameter_derivative.size() == n &&
+           br.points[m - 1 - back].events == a.events;
+  };
+  auto F_p_ahead = [&](double step) {
+    if (!usable(0) || !usable(1) || !F_p_guess_safe(a)) return Vec();
+    const BranchPoint& b1 = br.points[m - 2];
+    const double s1 = -(ua - join(b1.x, b1.p, sigma)).norm();
+    if (!(s1 < 0.0)) return Vec();
+    if (!usable(2)) return Vec(a.parameter_derivative + (step / -s1) * (a.parameter_derivative - b1.parameter_derivative));
+    const BranchPoint& b2 = br.points[m - 3];
+    const double s2 = s1 - (join(b1.x, b1.p, sigma) - join(b2.x, b2.p, sigma)).norm();
+    if (!(s2 < s1)) return Vec();
+    // Lagrange through (0, a), (s1, b1), (s2, b2) at s = step
+    const double l0 = (step - s1) * (step - s2) / (s1 * s2), l1 = step * (step - s2) / (s1 * (s1 - s2)),
+                 l2 = step * (step - s1) / (s2 * (s2 - s1));
+    return Vec(l0 * a.parameter_derivative + l1 * b1.parameter_derivative + l2 * b2.parameter_derivative);
+  };
   // the point at a limit L (target or bound) on the segment from ua to u (whose parameter is p_u)
   auto at_limit = [&](const Limit& lim, const Vec& u, double p_u) {
     Vec guess = ua + ((lim.value - a.p) / (p_u - a.p)) * (u - ua);
@@ -405,7 +486,8 @@ StepOutcome step(ParametricMap& F, const BranchPoint& a, const ContinuationOptio
         c.detail = "the point at the limit is not near the predicted one";
       }
     } else {
-      c = newton(F, pred, ta, ta.dot(ua) + ds, sigma, opt.newton, &br);
+      c = newton(F, pred, ta, ta.dot(ua) + ds, sigma, opt.newton, &br, std::numeric_limits<double>::quiet_NaN(),
+                 F_p_ahead(ds));
       if (c.ok) {
         lim = crossed_limit(a.p, c.p, opt);  // the corrected point overshoots a limit: hit it exactly
         if (lim.crossed) c = at_limit(lim, join(c.x, c.p, sigma), c.p);
@@ -467,6 +549,7 @@ BranchPoint make_branch_point(const CorrectedPoint& c) {
   b.step_length = c.at.step_length;
   b.step_lengths = c.at.step_lengths;
   b.events = c.at.events;
+  b.parameter_derivative = c.at.F_p;
   return b;
 }
 

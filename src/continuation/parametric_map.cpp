@@ -11,14 +11,20 @@ std::vector<std::string> ParametricMap::coordinate_names() const {
   return names;
 }
 
+ParametricEvaluation ParametricMap::evaluate(const Eigen::VectorXd& x, double p, bool derivatives) {
+  ParametricEvaluation ev = evaluate_x(x, p, derivatives);
+  if (derivatives && ev.ok) add_parameter_derivative(x, p, ev);
+  return ev;
+}
+
 // ---------------------------------------------------------------------------------------------------
 FunctionMap::FunctionMap(int n, std::string parameter, Value f, JacobianX f_x, JacobianP f_p)
     : n_(n), parameter_(std::move(parameter)), f_(std::move(f)), fx_(std::move(f_x)), fp_(std::move(f_p)) {}
 
-ParametricEvaluation FunctionMap::evaluate(const Eigen::VectorXd& x, double p, bool derivatives) {
+ParametricEvaluation FunctionMap::evaluate_x(const Eigen::VectorXd& x, double p, bool state_derivative) {
   ParametricEvaluation ev;
   ev.value = f_(x, p);
-  if (derivatives) {
+  if (state_derivative) {
     if (fx_) {
       ev.F_x = fx_(x, p);
     } else {
@@ -31,17 +37,25 @@ ParametricEvaluation FunctionMap::evaluate(const Eigen::VectorXd& x, double p, b
         ev.F_x.col(j) = (f_(xp, p) - f_(xm, p)) / (2.0 * h);
       }
     }
-    if (fp_) {
-      ev.F_p = fp_(x, p);
-    } else {
-      const double h = 1e-6 * std::max(1.0, std::abs(p));
-      ev.F_p = (f_(x, p + h) - f_(x, p - h)) / (2.0 * h);
-    }
   }
-  ev.ok = ev.value.allFinite() && (!derivatives || (ev.F_x.allFinite() && ev.F_p.allFinite()));
+  ev.ok = ev.value.allFinite() && (!state_derivative || ev.F_x.allFinite());
   ev.outcome = ev.ok ? "ok" : "not_finite";
   if (!ev.ok) ev.detail = "F(x, p) or its derivatives are not finite";
   return ev;
+}
+
+void FunctionMap::add_parameter_derivative(const Eigen::VectorXd& x, double p, ParametricEvaluation& at) {
+  if (fp_) {
+    at.F_p = fp_(x, p);
+  } else {
+    const double h = 1e-6 * std::max(1.0, std::abs(p));
+    at.F_p = (f_(x, p + h) - f_(x, p - h)) / (2.0 * h);
+  }
+  if (!at.F_p.allFinite()) {
+    at.ok = false;
+    at.outcome = "not_finite";
+    at.detail = "F(x, p) or its derivatives are not finite";
+  }
 }
 
 std::unique_ptr<ParametricMap> FunctionMap::doubled() const {
@@ -53,28 +67,26 @@ IteratedMap::IteratedMap(std::shared_ptr<ParametricMap> base, int k) : base_(std
   if (k_ < 1) throw std::invalid_argument("IteratedMap: k must be at least 1");
 }
 
-ParametricEvaluation IteratedMap::evaluate(const Eigen::VectorXd& x0, double p, bool derivatives) {
+ParametricEvaluation IteratedMap::evaluate_x(const Eigen::VectorXd& x0, double p, bool state_derivative) {
   ParametricEvaluation out;
   const int n = dim();
   Eigen::VectorXd x = x0;
-  if (derivatives) {
+  if (state_derivative) {
     out.F_x = Eigen::MatrixXd::Identity(n, n);
-    out.F_p = Eigen::VectorXd::Zero(n);
+    last_x_.resize(0);
+    iterates_.clear();
+    steps_.clear();
   }
   double time = 0.0, length = 0.0;
   int steps = 0;
   for (int i = 0; i < k_; ++i) {
-    ParametricEvaluation e = base_->evaluate(x, p, derivatives);
+    ParametricEvaluation e = base_->evaluate_x(x, p, state_derivative);
     if (!e.ok) {
       e.detail = "iterate " + std::to_string(i + 1) + " of " + std::to_string(k_) + ": " + e.detail;
       e.value.resize(0);
       return e;
     }
-    if (derivatives) {
-      out.F_p = e.F_x * out.F_p + e.F_p;  // chain rule, Eq. in the header
-      out.F_x = e.F_x * out.F_x;
-    }
-    x = e.value;
+    if (state_derivative) out.F_x = e.F_x * out.F_x;  // chain rule, Eq. in the header
     out.events += e.events;
     out.structural_zeros = std::max(out.structural_zeros, e.structural_zeros);
     out.structural_explanation = e.structural_explanation;
@@ -82,6 +94,17 @@ ParametricEvaluation IteratedMap::evaluate(const Eigen::VectorXd& x0, double p, 
     length += e.step_length;
     out.step_lengths.insert(out.step_lengths.end(), e.step_lengths.begin(), e.step_lengths.end());
     ++steps;
+    if (state_derivative) {
+      iterates_.push_back(x);
+      x = e.value;
+      steps_.push_back(std::move(e));
+    } else {
+      x = e.value;
+    }
+  }
+  if (state_derivative) {
+    last_x_ = x0;
+    last_p_ = p;
   }
   out.ok = true;
   out.outcome = "ok";
@@ -89,6 +112,30 @@ ParametricEvaluation IteratedMap::evaluate(const Eigen::VectorXd& x0, double p, 
   out.time = time;
   out.step_length = length / steps;
   return out;
+}
+
+void IteratedMap::add_parameter_derivative(const Eigen::VectorXd& x0, double p, ParametricEvaluation& at) {
+  if (!(last_x_.size() == x0.size() && last_x_ == x0 && last_p_ == p)) {
+    const ParametricEvaluation again = evaluate_x(x0, p, true);
+    if (!again.ok) {
+      at.ok = false;
+      at.outcome = again.outcome;
+      at.detail = again.detail;
+      return;
+    }
+  }
+  at.F_p = Eigen::VectorXd::Zero(dim());
+  for (int i = 0; i < k_; ++i) {
+    ParametricEvaluation& e = steps_[static_cast<size_t>(i)];
+    base_->add_parameter_derivative(iterates_[static_cast<size_t>(i)], p, e);
+    if (!e.ok) {
+      at.ok = false;
+      at.outcome = e.outcome;
+      at.detail = "iterate " + std::to_string(i + 1) + " of " + std::to_string(k_) + ": " + e.detail;
+      return;
+    }
+    at.F_p = e.F_x * at.F_p + e.F_p;  // chain rule, Eq. in the header
+  }
 }
 
 std::unique_ptr<ParametricMap> IteratedMap::doubled() const { return std::make_unique<IteratedMap>(base_, 2 * k_); }
@@ -129,7 +176,7 @@ bool ReturnMapFamily::set(double p, std::string* why) {
   return true;
 }
 
-ParametricEvaluation ReturnMapFamily::evaluate(const Eigen::VectorXd& x, double p, bool derivatives) {
+ParametricEvaluation ReturnMapFamily::evaluate_x(const Eigen::VectorXd& x, double p, bool state_derivative) {
   ParametricEvaluation out;
   std::string why;
   if (!set(p, &why)) {
@@ -137,7 +184,7 @@ ParametricEvaluation ReturnMapFamily::evaluate(const Eigen::VectorXd& x, double 
     out.detail = why;
     return out;
   }
-  const MapEvaluation ev = map_->evaluate(x, derivatives);
+  const MapEvaluation ev = map_->evaluate(x, state_derivative);
   if (!ev.ok) {
     out.outcome = outcome_name(ev.outcome);
     out.detail = ev.detail;
@@ -154,35 +201,35 @@ ParametricEvaluation ReturnMapFamily::evaluate(const Eigen::VectorXd& x, double 
   }
   out.structural_zeros = map_->structural_zero_count(ev);
   out.structural_explanation = map_->structural_zero_explanation(ev);
-  if (derivatives) {
-    out.F_x = ev.jacobian;
-    // F_p by central differences, h = 1e-6 max(1, |p|); one-sided where a side cannot be evaluated
-    // (a bound of the key, or the map failing on one side of a fall boundary).
-    const double h = 1e-6 * std::max(1.0, std::abs(p));
-    Eigen::VectorXd plus, minus;
-    if (set(p + h, nullptr)) {
-      const MapEvaluation e = map_->evaluate(x, false);
-      if (e.ok) plus = e.x_next;
-    }
-    if (set(p - h, nullptr)) {
-      const MapEvaluation e = map_->evaluate(x, false);
-      if (e.ok) minus = e.x_next;
-    }
-    set(p, nullptr);
-    if (plus.size() && minus.size()) {
-      out.F_p = (plus - minus) / (2.0 * h);
-    } else if (plus.size()) {
-      out.F_p = (plus - ev.x_next) / h;
-    } else if (minus.size()) {
-      out.F_p = (ev.x_next - minus) / h;
-    } else {
-      out = ParametricEvaluation{};
-      out.outcome = "derivative_failed";
-      out.detail = "dF/d" + key_ + ": the map fails on both sides of " + key_ + " = " + std::to_string(p);
-      return out;
-    }
-  }
+  if (state_derivative) out.F_x = ev.jacobian;
   return out;
+}
+
+// F_p by central differences, h = 1e-6 max(1, |p|); one-sided where a side cannot be evaluated (a bound
+// of the key, or the map failing on one side of a fall boundary).
+void ReturnMapFamily::add_parameter_derivative(const Eigen::VectorXd& x, double p, ParametricEvaluation& at) {
+  const double h = 1e-6 * std::max(1.0, std::abs(p));
+  Eigen::VectorXd plus, minus;
+  if (set(p + h, nullptr)) {
+    const MapEvaluation e = map_->evaluate(x, false);
+    if (e.ok) plus = e.x_next;
+  }
+  if (set(p - h, nullptr)) {
+    const MapEvaluation e = map_->evaluate(x, false);
+    if (e.ok) minus = e.x_next;
+  }
+  set(p, nullptr);
+  if (plus.size() && minus.size()) {
+    at.F_p = (plus - minus) / (2.0 * h);
+  } else if (plus.size()) {
+    at.F_p = (plus - at.value) / h;
+  } else if (minus.size()) {
+    at.F_p = (at.value - minus) / h;
+  } else {
+    at = ParametricEvaluation{};
+    at.outcome = "derivative_failed";
+    at.detail = "dF/d" + key_ + ": the map fails on both sides of " + key_ + " = " + std::to_string(p);
+  }
 }
 
 std::unique_ptr<ParametricMap> ReturnMapFamily::doubled() const {

@@ -40,6 +40,8 @@ struct BranchPoint {
   std::vector<double> step_lengths;  // walkers: each step's length (ParametricEvaluation::step_lengths)
   std::string events;       // walkers: 'L'/'H' per step (see ParametricEvaluation)
   std::string label;        // "" | "start" | "target" | "bound" | "pd_switch"
+  Eigen::VectorXd parameter_derivative;  // F_p at the point: the corrector's first iterates nearby
+                                         // start from it (empty in journals from before it was kept)
 };
 
 enum class BifurcationType { kFold, kBranchPoint, kPeriodDoubling, kNeimarkSacker, kEventSequenceChanged };

@@ -21,8 +21,15 @@
 // corrector stopped (compass gait period doubling: bracket 1e-13, agreement with an independent
 // bisection 4e-11).
 //
-// Determinism: a point depends only on the previous point (x, p, tangent, ds_next), so a branch cut short
-// (max_points, interrupted) and extended later equals the uninterrupted branch bit for bit.
+// Derivatives: G_x at every Newton iterate; G_p (two more maps) at the iterates after the first, the
+// first one starting from G_p extrapolated quadratically along the branch through the last three points
+// (interpolated between a bracket's ends when locating), except next to a multiplier +1 (within 0.2),
+// where the nearly singular G_x amplifies its error; the accepted point keeps its last iterate's G_p for
+// the tangent.
+//
+// Determinism: a point depends only on the previous points (x, p, tangent, ds_next, G_p), all of which
+// a branch's JSON keeps, so a branch cut short (max_points, interrupted) and extended later equals the
+// uninterrupted branch bit for bit.
 #pragma once
 
 #include <functional>

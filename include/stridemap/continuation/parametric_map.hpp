@@ -52,7 +52,15 @@ class ParametricMap {
   virtual std::vector<std::string> coordinate_names() const;  // default x1 ... xn
   // How many applications of the underlying map one evaluation is (period of its fixed points).
   virtual int iterates() const { return 1; }
-  virtual ParametricEvaluation evaluate(const Eigen::VectorXd& x, double p, bool derivatives) = 0;
+  // F(x, p) and, with derivatives, F_x and F_p: evaluate_x then add_parameter_derivative.
+  ParametricEvaluation evaluate(const Eigen::VectorXd& x, double p, bool derivatives);
+  // F(x, p) and, with state_derivative, F_x; F_p is left empty. The corrector reuses a nearby point's F_p
+  // while it iterates and asks for the accepted point's only (its tangent), which saves the two
+  // parameter-shifted maps of F_p's differences on every other iterate.
+  virtual ParametricEvaluation evaluate_x(const Eigen::VectorXd& x, double p, bool state_derivative) = 0;
+  // Sets at.F_p, where `at` is evaluate_x(x, p, ...) (its value is a one-sided difference's centre). On
+  // failure at.ok = false with outcome "derivative_failed" and the reason in at.detail.
+  virtual void add_parameter_derivative(const Eigen::VectorXd& x, double p, ParametricEvaluation& at) = 0;
   // The family F o F (fixed points: period-2 points of F), for branch switching at period doubling.
   virtual std::unique_ptr<ParametricMap> doubled() const = 0;
 };
@@ -67,7 +75,8 @@ class FunctionMap final : public ParametricMap {
   FunctionMap(int n, std::string parameter, Value f, JacobianX f_x = {}, JacobianP f_p = {});
   int dim() const override { return n_; }
   std::string parameter_name() const override { return parameter_; }
-  ParametricEvaluation evaluate(const Eigen::VectorXd& x, double p, bool derivatives) override;
+  ParametricEvaluation evaluate_x(const Eigen::VectorXd& x, double p, bool state_derivative) override;
+  void add_parameter_derivative(const Eigen::VectorXd& x, double p, ParametricEvaluation& at) override;
   std::unique_ptr<ParametricMap> doubled() const override;
 
  private:
@@ -80,6 +89,8 @@ class FunctionMap final : public ParametricMap {
 
 // F^k by the chain rule: (F^k)_x = F_x(x_{k-1}) ... F_x(x_0), (F^k)_p = sum_i [prod_{j>i} F_x(x_j)] F_p(x_i).
 // Pitfall: the product of k Jacobians loses relative accuracy in its small eigenvalues (see floquet.hpp).
+// The last evaluate_x with derivatives keeps its iterates, which add_parameter_derivative at the same
+// (x, p) uses instead of iterating again.
 class IteratedMap final : public ParametricMap {
  public:
   IteratedMap(std::shared_ptr<ParametricMap> base, int k);
@@ -87,12 +98,17 @@ class IteratedMap final : public ParametricMap {
   std::string parameter_name() const override { return base_->parameter_name(); }
   std::vector<std::string> coordinate_names() const override { return base_->coordinate_names(); }
   int iterates() const override { return k_ * base_->iterates(); }
-  ParametricEvaluation evaluate(const Eigen::VectorXd& x, double p, bool derivatives) override;
+  ParametricEvaluation evaluate_x(const Eigen::VectorXd& x, double p, bool state_derivative) override;
+  void add_parameter_derivative(const Eigen::VectorXd& x, double p, ParametricEvaluation& at) override;
   std::unique_ptr<ParametricMap> doubled() const override;
 
  private:
   std::shared_ptr<ParametricMap> base_;
   int k_;
+  Eigen::VectorXd last_x_;                 // the last evaluate_x with derivatives: its start and parameter,
+  double last_p_ = 0.0;                    // and the base's evaluation at each iterate (x_i, F_x(x_i))
+  std::vector<Eigen::VectorXd> iterates_;
+  std::vector<ParametricEvaluation> steps_;
 };
 
 // A walker's return map with one numeric config key as the parameter. The key must be a number in the
@@ -107,7 +123,8 @@ class ReturnMapFamily final : public ParametricMap {
   std::string parameter_name() const override { return key_; }
   std::vector<std::string> coordinate_names() const override { return map_->coordinate_names(); }
   int iterates() const override { return map_->period(); }
-  ParametricEvaluation evaluate(const Eigen::VectorXd& x, double p, bool derivatives) override;
+  ParametricEvaluation evaluate_x(const Eigen::VectorXd& x, double p, bool state_derivative) override;
+  void add_parameter_derivative(const Eigen::VectorXd& x, double p, ParametricEvaluation& at) override;
   // The same config with section.period doubled (make_return_map), same integrator options.
   std::unique_ptr<ParametricMap> doubled() const override;
   ReturnMap& map() { return *map_; }
