@@ -67,7 +67,7 @@ void BM_CompassBranch(benchmark::State& st, const char* sens) {
   o.key = "ground.slope";
   o.from = 0.5 * deg;
   o.to = 6.0 * deg;
-  long points = 0, evaluations = 0, doublings = 0;
+  long points = 0, evaluations = 0, parameter_derivatives = 0, doublings = 0;
   for (auto _ : st) {
     BranchRun run(planar_config("compass_gait.yaml", sens), o);
     std::string why;
@@ -78,11 +78,13 @@ void BM_CompassBranch(benchmark::State& st, const char* sens) {
     const BranchRunResult r = run.run(nullptr, nullptr);
     points = static_cast<long>(r.branch.points.size());
     evaluations = r.branch.map_evaluations;
+    parameter_derivatives = r.branch.parameter_derivatives;
     doublings = r.period_doubling ? 1 : 0;
     benchmark::DoNotOptimize(points);
   }
   st.counters["points"] = double(points);
   st.counters["map_evaluations"] = double(evaluations);
+  st.counters["dF_dp"] = double(parameter_derivatives);
   st.counters["period_doubling"] = double(doublings);
 }
 }  // namespace

@@ -431,6 +431,32 @@ TEST(ContinuationCompass, PeriodTwoBranchStartsAtTheDoublingWithContinuousMultip
               pd2[0]->p, 0.5 * (lo + hi), pds[0]->p);
 }
 
+// The corrector's first iterates start from dF/dp extrapolated along the branch (continuation.hpp,
+// Derivatives) instead of their own (two more maps each): the same doubling and the same gait at the
+// target to the corrector's tolerance, with fewer dF/dp evaluations.
+TEST(ContinuationCompass, ExtrapolatedParameterDerivativeMovesNoResult) {
+  CompassFamily cf;
+  ContinuationOptions own = compass_options(0.09);
+  own.extrapolate_parameter_derivative = false;
+  const Branch a = isol_to_branch(cf.family, cf.x0, kCompassSlope0, compass_options(0.09));
+  const Branch b = isol_to_branch(cf.family, cf.x0, kCompassSlope0, own);
+  ASSERT_EQ(a.end, BranchEnd::kReachedTarget) << branch_summary(a);
+  ASSERT_EQ(b.end, BranchEnd::kReachedTarget) << branch_summary(b);
+  const auto pa = of_type(a, BifurcationType::kPeriodDoubling), pb = of_type(b, BifurcationType::kPeriodDoubling);
+  ASSERT_EQ(pa.size(), 1u);
+  ASSERT_EQ(pb.size(), 1u);
+  EXPECT_NEAR(pa[0]->p, pb[0]->p, 1e-10);  // the location tolerance, compass_options
+  const BranchPoint &ea = a.points.back(), &eb = b.points.back();
+  EXPECT_EQ(ea.p, eb.p);
+  EXPECT_LT((ea.x - eb.x).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT(multiplier_distance(ea.floquet.multipliers, eb.floquet.multipliers), 1e-9);
+  EXPECT_LT(a.parameter_derivatives, b.parameter_derivatives);
+  std::printf("dF/dp evaluations %ld extrapolated, %ld own (F_x evaluations %ld, %ld); doubling moved %.1e, "
+              "the target's gait %.1e\n",
+              a.parameter_derivatives, b.parameter_derivatives, a.map_evaluations, b.map_evaluations,
+              std::abs(pa[0]->p - pb[0]->p), (ea.x - eb.x).cwiseAbs().maxCoeff());
+}
+
 TEST(ContinuationCompass, InterruptedAndResumedEqualsUninterrupted) {
   CompassFamily cf;
   ContinuationOptions o = compass_options(0.09);

@@ -215,6 +215,7 @@ json branch_to_json(const Branch& b) {
   j["end_detail"] = b.end_detail;
   j["corrections"] = b.corrections;
   j["map_evaluations"] = b.map_evaluations;
+  j["parameter_derivatives"] = b.parameter_derivatives;
   j["points"] = json::array();
   for (const BranchPoint& p : b.points) j["points"].push_back(point_to_json(p));
   j["bifurcations"] = json::array();
@@ -232,6 +233,7 @@ Branch branch_from_json(const json& j) {
   b.end_detail = j.at("end_detail").get<std::string>();
   b.corrections = j.at("corrections").get<long>();
   b.map_evaluations = j.at("map_evaluations").get<long>();
+  if (j.contains("parameter_derivatives")) b.parameter_derivatives = j.at("parameter_derivatives").get<long>();
   for (const json& p : j.at("points")) b.points.push_back(point_from_json(p));
   for (const json& f : j.at("bifurcations")) b.bifurcations.push_back(bifurcation_from_json(f));
   return b;

@@ -38,6 +38,7 @@ json branch_report_json(const Branch& b) {
   j["end_detail"] = b.end_detail;
   j["corrections"] = b.corrections;
   j["map_evaluations"] = b.map_evaluations;
+  j["parameter_derivatives"] = b.parameter_derivatives;
   j["bifurcations"] = json::array();
   for (const Bifurcation& f : b.bifurcations) j["bifurcations"].push_back(bifurcation_to_json(f));
   j["points"] = json::array();

@@ -21,6 +21,7 @@ Branch pd_to_doubled_branch(ParametricMap& doubled, const Bifurcation& pd, const
   c0.p = pd.p;
   c0.at = doubled.evaluate(pd.x, pd.p, true);
   ++br.map_evaluations;
+  ++br.parameter_derivatives;
   if (!c0.at.ok) {
     br.end = BranchEnd::kFallBoundary;
     br.end_outcome = c0.at.outcome;

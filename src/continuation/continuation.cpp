@@ -88,6 +88,7 @@ CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, double si
         ev.F_p = std::move(F_p_previous);
       } else {
         F.add_parameter_derivative(u.head(n), p, ev);
+        if (stats) ++stats->parameter_derivatives;
         if (!ev.ok) return failed(ev);
       }
       r.ok = true;
@@ -116,6 +117,7 @@ CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, double si
       }
       if (!guessed || !du.allFinite() || du.cwiseAbs().maxCoeff() > opt.max_correction) {
         F.add_parameter_derivative(u.head(n), p, ev);
+        if (stats) ++stats->parameter_derivatives;
         if (!ev.ok) return failed(ev);
         F_p_previous = ev.F_p;
         J.topRightCorner(n, 1) = sigma * ev.F_p;
@@ -221,7 +223,7 @@ struct Interval {
   CorrectedPoint at(double s) {
     const Vec guess = ua + (s / sb) * (ub - ua);
     Vec F_p;
-    if (F_p_guess_safe(a) && F_p_guess_safe(b))
+    if (opt.extrapolate_parameter_derivative && F_p_guess_safe(a) && F_p_guess_safe(b))
       F_p = a.parameter_derivative + (s / sb) * (b.parameter_derivative - a.parameter_derivative);
     return newton(F, guess, ta, ta.dot(ua) + s, opt.parameter_scale, opt.newton, &stats,
                   std::numeric_limits<double>::quiet_NaN(), F_p);
@@ -448,7 +450,7 @@ StepOutcome step(ParametricMap& F, const BranchPoint& a, const ContinuationOptio
            br.points[m - 1 - back].events == a.events;
   };
   auto F_p_ahead = [&](double step) {
-    if (!usable(0) || !usable(1) || !F_p_guess_safe(a)) return Vec();
+    if (!opt.extrapolate_parameter_derivative || !usable(0) || !usable(1) || !F_p_guess_safe(a)) return Vec();
     const BranchPoint& b1 = br.points[m - 2];
     const double s1 = -(ua - join(b1.x, b1.p, sigma)).norm();
     if (!(s1 < 0.0)) return Vec();

@@ -91,7 +91,8 @@ struct Branch {
   std::string end_outcome;            // fall boundary: the map's outcome name (no_heel_strike ...)
   std::string end_detail;
   long corrections = 0;               // corrected points computed (including failed attempts)
-  long map_evaluations = 0;           // F evaluations with derivatives
+  long map_evaluations = 0;           // F evaluations with derivatives (F_x)
+  long parameter_derivatives = 0;     // F_p evaluations among them (two more maps each for a walker)
 };
 
 nlohmann::json branch_to_json(const Branch& b);

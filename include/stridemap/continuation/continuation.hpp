@@ -70,6 +70,9 @@ struct ContinuationOptions {
   double locate_tolerance = 1e-11;  // bracketing solve: stop when the bracket in p is below
                                     // locate_tolerance * max(|p|, 1e-3) (or in s below 1e-15 relative)
   int locate_max_corrections = 80;
+  // The corrector's first iterate of a step starts from dF/dp extrapolated along the branch (see
+  // Derivatives above); false: from its own, two more maps for a walker.
+  bool extrapolate_parameter_derivative = true;
   // Called after each new point; return false to stop (branch end: interrupted). Progress, checkpoints.
   std::function<bool(const Branch&)> on_point;
 };
