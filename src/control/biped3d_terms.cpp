@@ -23,7 +23,7 @@ EnergyFeedbackTerm EnergyFeedbackTerm::from_config(const Config& c) {
   EnergyFeedbackTerm t;
   t.params.zeta = c.number("control.energy_feedback.zeta");
   t.params.mu = c.number("control.energy_feedback.mu");
-  t.params.virtual_slope = c.number("control.energy_feedback.virtual_slope");
+  t.params.set_virtual_slope(c.number("control.energy_feedback.virtual_slope"));
   t.params.E0 = c.number("control.energy_feedback.E0");
   t.params.eps = c.number("control.energy_feedback.eps");
   return t;

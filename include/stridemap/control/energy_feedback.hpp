@@ -18,9 +18,18 @@ namespace stridemap {
 struct EnergyFeedbackParams {
   double zeta = 10.0;          // feedback gain zeta of Eq. (13) [1/s]
   double mu = -1.0;            // torque ratio mu of Eq. (16) [-]
-  double virtual_slope = 0.02; // phi in Eqs. (10)-(17) [rad]
   double E0 = 0.0;             // desired energy at r_Cx = 0, Eq. (12) [J]
   double eps = 0.01;           // regularisation of the denominator, acting for |den| < 3 eps [rad/s]
+  // phi in Eqs. (10)-(17) [rad], kept with its tangent, which the field uses on every call
+  void set_virtual_slope(double phi) {
+    phi_ = phi;
+    tan_phi_ = std::tan(phi);
+  }
+  double virtual_slope() const { return phi_; }
+  double tan_virtual_slope() const { return tan_phi_; }
+
+ private:
+  double phi_ = 0.02, tan_phi_ = std::tan(0.02);
 };
 
 template <class T> struct PitchPlaneState {
@@ -36,7 +45,7 @@ PitchPlaneState<T> pitch_plane_state(const Biped3d& model, const Vec3T<T>& q, co
   const Biped3dParams& p = model.params();
   const double mt = p.total_mass(), be = model.beta(), ga = model.gamma();
   const T S2 = sin(q[1]), C2 = cos(q[1]), S23 = sin(q[1] + q[2]), C23 = cos(q[1] + q[2]);
-  const double cp = std::cos(model.slope()), sp = std::sin(model.slope());
+  const double cp = model.cos_slope(), sp = model.sin_slope();
   // planar kinetic energy: the pitch block of M does not depend on q1 or on the side
   const Mat3T<T> M = model.mass_matrix(q, 1);
   const T K = 0.5 * (M(1, 1) * qd[1] * qd[1] + 2.0 * M(1, 2) * qd[1] * qd[2] + M(2, 2) * qd[2] * qd[2]);
@@ -63,7 +72,7 @@ Vec3T<T> energy_feedback_torque(const Biped3d& model, const EnergyFeedbackParams
                                 const Vec3T<T>& qd, T* denominator = nullptr) {
   const PitchPlaneState<T> s = pitch_plane_state(model, q, qd);
   const double mt = model.params().total_mass(), g = model.params().g;
-  const double tanphi = std::tan(ef.virtual_slope);
+  const double tanphi = ef.tan_virtual_slope();
   const T Ed = mt * g * s.rcx * tanphi + ef.E0;                           // Eq. (12)
   const T num = mt * g * s.rcx_dot * tanphi - ef.zeta * (s.energy - Ed);  // Eq. (15)
   const T den = ef.mu * qd[1] + qd[2];

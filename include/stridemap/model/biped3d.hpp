@@ -60,9 +60,12 @@ class Biped3d {
   using Mat = Eigen::Matrix3d;
 
   Biped3d() = default;
-  Biped3d(const Biped3dParams& p, double slope) : p_(p), slope_(slope) {}
+  Biped3d(const Biped3dParams& p, double slope)
+      : p_(p), slope_(slope), cos_slope_(std::cos(slope)), sin_slope_(std::sin(slope)) {}
   const Biped3dParams& params() const { return p_; }
   double slope() const { return slope_; }
+  double cos_slope() const { return cos_slope_; }  // taken once: the field uses them on every call
+  double sin_slope() const { return sin_slope_; }
 
   // Forward kinematics, templated so that it can be differentiated (tests, impact, saltation).
   template <class T>
@@ -168,7 +171,7 @@ class Biped3d {
     using std::sin;
     const T S1 = sin(q[0]), C1 = cos(q[0]), S2 = sin(q[1]), C2 = cos(q[1]);
     const T S23 = sin(q[1] + q[2]), C23 = cos(q[1] + q[2]);
-    const double cp = std::cos(slope_), sp = std::sin(slope_), g = p_.g;
+    const double cp = cos_slope_, sp = sin_slope_, g = p_.g;
     const double al = alpha(), be = beta(), ga = gamma();
     Vec3T<T> G;
     G[0] = g * cp * (-S1 * (be * C2 - ga * C23) - double(sigma) * al * C1);
@@ -186,7 +189,7 @@ class Biped3d {
   template <class T>
   T potential_energy(const Vec3T<T>& q, int sigma) const {
     const Vec3T<T> c = com(q, sigma);
-    return p_.total_mass() * p_.g * (std::cos(slope_) * c[2] - std::sin(slope_) * c[0]);
+    return p_.total_mass() * p_.g * (cos_slope_ * c[2] - sin_slope_ * c[0]);
   }
   template <class T>
   T kinetic_energy(const Vec3T<T>& q, const Vec3T<T>& qd, int sigma) const {
@@ -226,7 +229,7 @@ class Biped3d {
 
  private:
   Biped3dParams p_;
-  double slope_ = 0.0;
+  double slope_ = 0.0, cos_slope_ = 1.0, sin_slope_ = 0.0;
 };
 
 }  // namespace stridemap

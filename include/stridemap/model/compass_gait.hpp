@@ -38,7 +38,8 @@ class CompassGait {
  public:
   static constexpr int nq = 2;
   CompassGait() = default;
-  CompassGait(const CompassGaitParams& p, double slope) : p_(p), slope_(slope) {}
+  CompassGait(const CompassGaitParams& p, double slope)
+      : p_(p), slope_(slope), cos_slope_(std::cos(slope)), sin_slope_(std::sin(slope)) {}
   const CompassGaitParams& params() const { return p_; }
   double slope() const { return slope_; }
 
@@ -71,7 +72,7 @@ class CompassGait {
     using std::cos;
     using std::sin;
     const double K = p_.m * p_.a + (p_.mh + p_.m) * p_.leg_length(), mb = p_.m * p_.b, g = p_.g;
-    const double cp = std::cos(slope_), sp = std::sin(slope_);
+    const double cp = cos_slope_, sp = sin_slope_;  // taken once: the field uses them on every call
     const T S1 = sin(q[0]), C1 = cos(q[0]), S12 = sin(q[0] + q[1]), C12 = cos(q[0] + q[1]);
     Vec2T<T> G;
     G[0] = g * (cp * (-K * S1 + mb * S12) - sp * (K * C1 - mb * C12));
@@ -95,7 +96,7 @@ class CompassGait {
     Vec2T<T> s, h, w, t;
     points(q, s, h, w, t);
     const Vec2T<T> mz = p_.m * s + p_.mh * h + p_.m * w;
-    return p_.g * (std::cos(slope_) * mz[1] - std::sin(slope_) * mz[0]);
+    return p_.g * (cos_slope_ * mz[1] - sin_slope_ * mz[0]);
   }
   template <class T>
   T kinetic_energy(const Vec2T<T>& q, const Vec2T<T>& qd) const {
@@ -141,7 +142,7 @@ class CompassGait {
 
  private:
   CompassGaitParams p_;
-  double slope_ = 0.0;
+  double slope_ = 0.0, cos_slope_ = 1.0, sin_slope_ = 0.0;
 };
 
 // y-component of the planar cross product r x v for r = (x, z), v = (vx, vz): z vx - x vz,
