@@ -67,7 +67,7 @@ bool directional_jacobian(Curve& C, const VectorXd& x, const Eigen::Vector2d& p,
     return true;
   }
   const VectorXd d = u / un;
-  const TwoParameterEvaluation a = C.F.evaluate(x + C.h * d, p, true), b = C.F.evaluate(x - C.h * d, p, true);
+  const TwoParameterEvaluation a = C.F.evaluate_x(x + C.h * d, p, true), b = C.F.evaluate_x(x - C.h * d, p, true);
   if (!a.ok || !b.ok) return false;
   *out = (a.F_x - b.F_x) * (un / (2.0 * C.h));
   return true;
@@ -79,7 +79,7 @@ bool parameter_jacobians(Curve& C, const VectorXd& x, const Eigen::Vector2d& p, 
   Eigen::Vector2d pp = p, pm = p;
   pp[k] += hk;
   pm[k] -= hk;
-  const TwoParameterEvaluation a = C.F.evaluate(x, pp, true), b = C.F.evaluate(x, pm, true);
+  const TwoParameterEvaluation a = C.F.evaluate_x(x, pp, true), b = C.F.evaluate_x(x, pm, true);
   if (!a.ok || !b.ok) return false;
   *dA = (a.F_x - b.F_x) / (2.0 * hk);
   return true;
@@ -106,7 +106,8 @@ Residual residual_fold_flip(Curve& C, const VectorXd& z, bool jacobian) {
   const int n = C.F.dim();
   const VectorXd x = x_of(z, n);
   const Eigen::Vector2d p = p_of(C, z, n);
-  const TwoParameterEvaluation e = C.F.evaluate(x, p, true);
+  TwoParameterEvaluation e = C.F.evaluate_x(x, p, true);
+  if (e.ok && jacobian) C.F.add_parameter_derivatives(x, p, e);  // F_p for the Jacobian only
   if (!e.ok) {
     r.outcome = e.outcome;
     return r;
@@ -157,7 +158,8 @@ Residual residual_neimark_sacker(Curve& C, const VectorXd& z, bool jacobian) {
   const VectorXd x = x_of(z, n);
   const Eigen::Vector2d p = p_of(C, z, n);
   const double kappa = kappa_of(C, z);
-  const TwoParameterEvaluation e = C.F.evaluate(x, p, true);
+  TwoParameterEvaluation e = C.F.evaluate_x(x, p, true);
+  if (e.ok && jacobian) C.F.add_parameter_derivatives(x, p, e);  // F_p for the Jacobian only
   if (!e.ok) {
     r.outcome = e.outcome;
     return r;
@@ -305,7 +307,7 @@ CurvePoint make_point(Curve& C, const VectorXd& z, bool normal_forms) {
   q.x = x_of(z, n);
   q.p = p_of(C, z, n);
   q.kappa = kappa_of(C, z);
-  const TwoParameterEvaluation e = C.F.evaluate(q.x, q.p, true);
+  const TwoParameterEvaluation e = C.F.evaluate_x(q.x, q.p, true);
   if (e.ok) {
     Eigen::EigenSolver<MatrixXd> es(e.F_x, false);
     for (int i = 0; i < n; ++i) q.multipliers.push_back(es.eigenvalues()[i]);
@@ -541,7 +543,7 @@ TwoParameterCurve continue_bifurcation_curve(TwoParameterMap& F, NormalFormType 
   Curve C{F, type, type == NormalFormType::kFold ? 1.0 : -1.0, o.scale, VectorXd(), VectorXd(), MatrixXd(), MatrixXd()};
   TwoParameterCurve curve;
   curve.type = type;
-  const TwoParameterEvaluation e = F.evaluate(x, p, true);
+  const TwoParameterEvaluation e = F.evaluate_x(x, p, true);
   if (!e.ok) {
     curve.end_backward = curve.end_forward = "start_failed: " + e.outcome;
     return curve;

@@ -181,7 +181,7 @@ NormalForm normal_form(const JacobianAt& F, const Eigen::VectorXd& x, NormalForm
 NormalForm normal_form(TwoParameterMap& F, const Eigen::VectorXd& x, const Eigen::Vector2d& p, NormalFormType type,
                        double h) {
   const JacobianAt J = [&](const VectorXd& y, MatrixXd* out) {
-    const TwoParameterEvaluation e = F.evaluate(y, p, true);
+    const TwoParameterEvaluation e = F.evaluate_x(y, p, true);
     if (e.ok) *out = e.F_x;
     return e.ok;
   };
@@ -190,7 +190,7 @@ NormalForm normal_form(TwoParameterMap& F, const Eigen::VectorXd& x, const Eigen
 
 NormalForm normal_form(ParametricMap& F, const Eigen::VectorXd& x, double p, NormalFormType type, double h) {
   const JacobianAt J = [&](const VectorXd& y, MatrixXd* out) {
-    const ParametricEvaluation e = F.evaluate(y, p, true);
+    const ParametricEvaluation e = F.evaluate_x(y, p, true);
     if (e.ok) *out = e.F_x;
     return e.ok;
   };

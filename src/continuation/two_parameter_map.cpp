@@ -27,7 +27,15 @@ Eigen::VectorXd parameter_difference(F&& f, const Eigen::Vector2d& p, int k) {
 FunctionMap2::FunctionMap2(int n, std::array<std::string, 2> names, Value f, JacobianX f_x)
     : n_(n), names_(std::move(names)), f_(std::move(f)), fx_(std::move(f_x)) {}
 
-TwoParameterEvaluation FunctionMap2::evaluate(const Eigen::VectorXd& x, const Eigen::Vector2d& p, bool derivatives) {
+TwoParameterEvaluation TwoParameterMap::evaluate(const Eigen::VectorXd& x, const Eigen::Vector2d& p,
+                                                 bool derivatives) {
+  TwoParameterEvaluation e = evaluate_x(x, p, derivatives);
+  if (derivatives && e.ok) add_parameter_derivatives(x, p, e);
+  return e;
+}
+
+TwoParameterEvaluation FunctionMap2::evaluate_x(const Eigen::VectorXd& x, const Eigen::Vector2d& p,
+                                                bool state_derivative) {
   TwoParameterEvaluation out;
   out.value = f_(x, p);
   if (!out.value.allFinite()) {
@@ -36,7 +44,7 @@ TwoParameterEvaluation FunctionMap2::evaluate(const Eigen::VectorXd& x, const Ei
   }
   out.ok = true;
   out.outcome = "ok";
-  if (!derivatives) return out;
+  if (!state_derivative) return out;
   if (fx_) {
     out.F_x = fx_(x, p);
   } else {
@@ -49,15 +57,19 @@ TwoParameterEvaluation FunctionMap2::evaluate(const Eigen::VectorXd& x, const Ei
       out.F_x.col(j) = (f_(a, p) - f_(b, p)) / (2.0 * h);
     }
   }
-  out.F_p.resize(n_, 2);
+  return out;
+}
+
+void FunctionMap2::add_parameter_derivatives(const Eigen::VectorXd& x, const Eigen::Vector2d& p,
+                                             TwoParameterEvaluation& at) {
+  at.F_p.resize(n_, 2);
   for (int k = 0; k < 2; ++k)
-    out.F_p.col(k) = parameter_difference(
+    at.F_p.col(k) = parameter_difference(
         [&](const Eigen::Vector2d& q, Eigen::VectorXd& v) {
           v = f_(x, q);
           return v.allFinite();
         },
         p, k);
-  return out;
 }
 
 ReturnMapFamily2::ReturnMapFamily2(std::unique_ptr<ReturnMap> map, const std::array<std::string, 2>& keys)
@@ -84,7 +96,8 @@ bool ReturnMapFamily2::set(const Eigen::Vector2d& p, std::string* why) {
 
 // The first key through ReturnMapFamily (value, exact F_x, F_p1, failures labelled), the second key's
 // derivative by the same central difference.
-TwoParameterEvaluation ReturnMapFamily2::evaluate(const Eigen::VectorXd& x, const Eigen::Vector2d& p, bool derivatives) {
+TwoParameterEvaluation ReturnMapFamily2::evaluate_x(const Eigen::VectorXd& x, const Eigen::Vector2d& p,
+                                                    bool state_derivative) {
   TwoParameterEvaluation out;
   std::string why;
   if (!set(p, &why)) {
@@ -92,16 +105,31 @@ TwoParameterEvaluation ReturnMapFamily2::evaluate(const Eigen::VectorXd& x, cons
     out.detail = why;
     return out;
   }
-  const ParametricEvaluation e = first_.evaluate(x, p[0], derivatives);
+  ParametricEvaluation e = first_.evaluate_x(x, p[0], state_derivative);
   out.ok = e.ok;
   out.outcome = e.outcome;
   out.detail = e.detail;
-  out.value = e.value;
+  out.value = std::move(e.value);
   out.structural_zeros = e.structural_zeros;
-  if (!e.ok || !derivatives) return out;
-  out.F_x = e.F_x;
-  out.F_p.resize(dim(), 2);
-  out.F_p.col(0) = e.F_p;
+  if (out.ok && state_derivative) out.F_x = std::move(e.F_x);
+  return out;
+}
+
+void ReturnMapFamily2::add_parameter_derivatives(const Eigen::VectorXd& x, const Eigen::Vector2d& p,
+                                                 TwoParameterEvaluation& at) {
+  set(p, nullptr);  // where evaluate_x left it (then a no-op)
+  ParametricEvaluation e;
+  e.ok = true;
+  e.value = at.value;  // the centre of a one-sided difference
+  first_.add_parameter_derivative(x, p[0], e);
+  if (!e.ok) {
+    at.ok = false;
+    at.outcome = e.outcome;
+    at.detail = e.detail;
+    return;
+  }
+  at.F_p.resize(dim(), 2);
+  at.F_p.col(0) = e.F_p;
   const Eigen::VectorXd d = parameter_difference(
       [&](const Eigen::Vector2d& q, Eigen::VectorXd& v) {
         if (!set(q, nullptr)) return false;
@@ -112,13 +140,12 @@ TwoParameterEvaluation ReturnMapFamily2::evaluate(const Eigen::VectorXd& x, cons
       p, 1);
   set(p, nullptr);
   if (d.size() == 0) {
-    out.ok = false;
-    out.outcome = "parameter_derivative_failed";
-    out.detail = "the map cannot be evaluated on both sides of " + keys_[1] + " = " + std::to_string(p[1]);
-    return out;
+    at.ok = false;
+    at.outcome = "parameter_derivative_failed";
+    at.detail = "the map cannot be evaluated on both sides of " + keys_[1] + " = " + std::to_string(p[1]);
+    return;
   }
-  out.F_p.col(1) = d;
-  return out;
+  at.F_p.col(1) = d;
 }
 
 }  // namespace stridemap

@@ -36,7 +36,15 @@ class TwoParameterMap {
   virtual ~TwoParameterMap() = default;
   virtual int dim() const = 0;
   virtual std::array<std::string, 2> parameter_names() const = 0;
-  virtual TwoParameterEvaluation evaluate(const Eigen::VectorXd& x, const Eigen::Vector2d& p, bool derivatives) = 0;
+  // F(x, p) and, with derivatives, F_x and F_p: evaluate_x then add_parameter_derivatives.
+  TwoParameterEvaluation evaluate(const Eigen::VectorXd& x, const Eigen::Vector2d& p, bool derivatives);
+  // F(x, p) and, with state_derivative, F_x; F_p is left empty. The curves' second derivatives (exact
+  // Jacobians at shifted points) and the normal forms use F_x alone, and a walker's F_p is four more maps.
+  virtual TwoParameterEvaluation evaluate_x(const Eigen::VectorXd& x, const Eigen::Vector2d& p,
+                                            bool state_derivative) = 0;
+  // Sets at.F_p (n x 2), where `at` is evaluate_x(x, p, ...); on failure at.ok = false with the reason.
+  virtual void add_parameter_derivatives(const Eigen::VectorXd& x, const Eigen::Vector2d& p,
+                                         TwoParameterEvaluation& at) = 0;
 };
 
 // F from callables; a missing F_x is central differences with h = 1e-6 max(1, |x_j|). F_p is always
@@ -48,7 +56,8 @@ class FunctionMap2 final : public TwoParameterMap {
   FunctionMap2(int n, std::array<std::string, 2> names, Value f, JacobianX f_x = {});
   int dim() const override { return n_; }
   std::array<std::string, 2> parameter_names() const override { return names_; }
-  TwoParameterEvaluation evaluate(const Eigen::VectorXd& x, const Eigen::Vector2d& p, bool derivatives) override;
+  TwoParameterEvaluation evaluate_x(const Eigen::VectorXd& x, const Eigen::Vector2d& p, bool state_derivative) override;
+  void add_parameter_derivatives(const Eigen::VectorXd& x, const Eigen::Vector2d& p, TwoParameterEvaluation& at) override;
 
  private:
   int n_;
@@ -64,7 +73,8 @@ class ReturnMapFamily2 final : public TwoParameterMap {
   ReturnMapFamily2(std::unique_ptr<ReturnMap> map, const std::array<std::string, 2>& keys);
   int dim() const override { return map_->dim(); }
   std::array<std::string, 2> parameter_names() const override { return keys_; }
-  TwoParameterEvaluation evaluate(const Eigen::VectorXd& x, const Eigen::Vector2d& p, bool derivatives) override;
+  TwoParameterEvaluation evaluate_x(const Eigen::VectorXd& x, const Eigen::Vector2d& p, bool state_derivative) override;
+  void add_parameter_derivatives(const Eigen::VectorXd& x, const Eigen::Vector2d& p, TwoParameterEvaluation& at) override;
   ReturnMap& map() { return *map_; }
 
  private:
