@@ -119,7 +119,8 @@ class AdamsIntegrator final : public ModeIntegrator {
         const bool past_tout = tn_ >= tout;
         const double thi = past_tout ? tout : tn_;
         if (thi > tlo_) {
-          double yhi[N], ghi[NR];
+          double* yhi = yhi_;
+          double* ghi = ghi_;
           interpolate(thi, yhi);
           roots_(thi, yhi, ghi, ud_);
           ++stats_.root_evals;
@@ -569,7 +570,8 @@ class AdamsIntegrator final : public ModeIntegrator {
   // Fixed-point corrector (cvNlsFunctional): 0 converged, 1 no convergence, 2 recoverable
   // right-hand-side failure, -1 unrecoverable.
   int correct() {
-    double f[N], corr[N];
+    double* f = f_;
+    double* corr = corr_;
     int r = rhs_(tn_, z_[0], f, ud_);
     ++stats_.rhs_evals;
     if (r != 0) return r < 0 ? -1 : 2;
@@ -604,7 +606,8 @@ class AdamsIntegrator final : public ModeIntegrator {
       const int r = jac_(tn_, y_, jac_buf_, ud_);
       ++stats_.jac_evals;
       if (r != 0) return r < 0 ? -1 : 2;
-      double S[NS], f[NS];
+      double* S = s_iterate_;
+      double* f = s_field_;
       CorrectorTest test{N * tq_[4] * tq_[4]};
       for (int m = 0;;) {
         multiply(jac_buf_, m == 0 ? zs_[0] : S, f);  // the first iterate is the prediction
@@ -684,12 +687,12 @@ class AdamsIntegrator final : public ModeIntegrator {
     if (q_ != qmax_ && saved_tq5_ != 0.0) {
       const double ratio = h_ / tau_[2];  // 1 while the step size stays put: pow(1, L) is exactly 1
       const double cquot = (tq_[5] / saved_tq5_) * (ratio == 1.0 ? 1.0 : std::pow(ratio, L_));
-      double d[N];
+      double* d = corr_;  // free between steps
       for (int i = 0; i < N; ++i) d[i] = acor_[i] - cquot * z_[qmax_][i];
       double dup = wrms(d) * tq_[3];
       if constexpr (Sens)
         if (errcon_s_) {
-          double ds[NS];
+          double* ds = s_field_;  // free between steps
           for (int k = 0; k < NS; ++k) ds[k] = acors_[k] - cquot * zs_[qmax_][k];
           dup = std::max(dup, wrms_s(ds) * tq_[3]);
         }
@@ -817,6 +820,13 @@ class AdamsIntegrator final : public ModeIntegrator {
   // Nordsieck array (z_[qmax_] also keeps the last correction for the order-increase test)
   double z_[kQmax + 1][N];
   double ewt_[N], acor_[N], y_[N];
+  // Scratch of the step's hot loops, kept here rather than on the stack: a stack array whose address
+  // matched a Nordsieck row's modulo 4096 (as address-space randomisation decides at each start) made
+  // its loads wait on unrelated stores, and the compass step map took 36 instead of 25 us in about
+  // half of all runs.
+  double f_[N], corr_[N];  // the corrector's field value and correction
+  double yhi_[N], ghi_[NR > 0 ? NR : 1];  // the state and the event functions at a root search's end
+  double s_iterate_[NS], s_field_[NS];  // the sensitivities' corrector
   // the sensitivities' Nordsieck array, weights, correction and the field's Jacobian (Sens only)
   double zs_[kQmax + 1][NS];
   double ewts_[NS], acors_[NS], jac_buf_[Sens ? N * N : 1];
