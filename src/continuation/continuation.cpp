@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <memory>
+#include <optional>
 
 namespace stridemap {
 
@@ -52,7 +52,7 @@ CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, double si
     ParametricEvaluation ev;
     double g = 0.0;
   };
-  std::unique_ptr<Kept> first;
+  std::optional<Kept> first;
   for (int it = 0;; ++it) {
     double p = fixed ? p_fixed : sigma * u[n];
     ParametricEvaluation ev = F.evaluate_x(u.head(n), p, true);
@@ -123,7 +123,7 @@ CorrectedPoint newton(ParametricMap& F, Vec u, const Vec& c, double d, double si
         J.topRightCorner(n, 1) = sigma * ev.F_p;
         du = J.fullPivLu().solve(-res);
       } else {
-        first.reset(new Kept{u, std::move(ev), g});
+        first = Kept{u, std::move(ev), g};
       }
       F_p_guess.resize(0);
     }

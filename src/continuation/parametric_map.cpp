@@ -74,7 +74,6 @@ ParametricEvaluation IteratedMap::evaluate_x(const Eigen::VectorXd& x0, double p
   if (state_derivative) {
     out.F_x = Eigen::MatrixXd::Identity(n, n);
     last_x_.resize(0);
-    iterates_.clear();
     steps_.clear();
   }
   double time = 0.0, length = 0.0;
@@ -94,13 +93,8 @@ ParametricEvaluation IteratedMap::evaluate_x(const Eigen::VectorXd& x0, double p
     length += e.step_length;
     out.step_lengths.insert(out.step_lengths.end(), e.step_lengths.begin(), e.step_lengths.end());
     ++steps;
-    if (state_derivative) {
-      iterates_.push_back(x);
-      x = e.value;
-      steps_.push_back(std::move(e));
-    } else {
-      x = e.value;
-    }
+    x = e.value;
+    if (state_derivative) steps_.push_back(std::move(e));
   }
   if (state_derivative) {
     last_x_ = x0;
@@ -127,8 +121,9 @@ void IteratedMap::add_parameter_derivative(const Eigen::VectorXd& x0, double p, 
   at.F_p = Eigen::VectorXd::Zero(dim());
   for (int i = 0; i < k_; ++i) {
     ParametricEvaluation& e = steps_[static_cast<size_t>(i)];
-    base_->add_parameter_derivative(iterates_[static_cast<size_t>(i)], p, e);
+    base_->add_parameter_derivative(i == 0 ? last_x_ : steps_[static_cast<size_t>(i - 1)].value, p, e);
     if (!e.ok) {
+      last_x_.resize(0);  // e no longer holds its iterate's evaluation
       at.ok = false;
       at.outcome = e.outcome;
       at.detail = "iterate " + std::to_string(i + 1) + " of " + std::to_string(k_) + ": " + e.detail;

@@ -54,9 +54,9 @@ class ParametricMap {
   virtual int iterates() const { return 1; }
   // F(x, p) and, with derivatives, F_x and F_p: evaluate_x then add_parameter_derivative.
   ParametricEvaluation evaluate(const Eigen::VectorXd& x, double p, bool derivatives);
-  // F(x, p) and, with state_derivative, F_x; F_p is left empty. The corrector reuses a nearby point's F_p
-  // while it iterates and asks for the accepted point's only (its tangent), which saves the two
-  // parameter-shifted maps of F_p's differences on every other iterate.
+  // F(x, p) and, with state_derivative, F_x; F_p is left empty. The corrector's first iterate starts from
+  // F_p extrapolated along the branch and its accepted point keeps the previous iterate's, which saves
+  // a walker the two parameter-shifted maps of F_p's differences there (continuation.hpp).
   virtual ParametricEvaluation evaluate_x(const Eigen::VectorXd& x, double p, bool state_derivative) = 0;
   // Sets at.F_p, where `at` is evaluate_x(x, p, ...) (its value is a one-sided difference's centre). On
   // failure at.ok = false with outcome "derivative_failed" and the reason in at.detail.
@@ -106,8 +106,7 @@ class IteratedMap final : public ParametricMap {
   std::shared_ptr<ParametricMap> base_;
   int k_;
   Eigen::VectorXd last_x_;                 // the last evaluate_x with derivatives: its start and parameter,
-  double last_p_ = 0.0;                    // and the base's evaluation at each iterate (x_i, F_x(x_i))
-  std::vector<Eigen::VectorXd> iterates_;
+  double last_p_ = 0.0;                    // and the base's evaluation at each iterate (x_{i+1}, F_x(x_i))
   std::vector<ParametricEvaluation> steps_;
 };
 
