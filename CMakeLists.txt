@@ -294,6 +294,16 @@ if(STRIDEMAP_WITH_MPI)
 endif()
 # Only the libraries a symbol is taken from are loaded at start; the runtimes as archives (above).
 target_link_options(stridemap_cli PRIVATE -Wl,--as-needed ${STRIDEMAP_STANDALONE_LINK_OPTIONS})
+# The program as a position-dependent executable: a PIE's loader writes its 7,300 relative relocations
+# (vtables, function tables of every archive above) into 20 pages at each start, 0.5 ms of a 3.2 ms
+# `--version` (docs/results.md). What that gives up is address randomisation of the program's own
+# code and data (libc, the heap and the stack stay randomised); it reads the user's own files and
+# serves no one else. ON restores Debian's default. The library, the tests and the Python module are
+# unaffected. Not in a sanitized build.
+option(STRIDEMAP_PIE "Link the stridemap program as a position-independent executable" OFF)
+if(NOT STRIDEMAP_PIE AND NOT STRIDEMAP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_link_options(stridemap_cli PRIVATE -no-pie)
+endif()
 set_target_properties(stridemap_cli PROPERTIES STRIDEMAP_STANDALONE ON)
 if(STRIDEMAP_START_LIBRARIES)
   target_sources(stridemap_cli PRIVATE apps/start_libraries.cpp)
