@@ -24,15 +24,15 @@ Eigen::VectorXd parameter_difference(F&& f, const Eigen::Vector2d& p, int k) {
 
 }  // namespace
 
-FunctionMap2::FunctionMap2(int n, std::array<std::string, 2> names, Value f, JacobianX f_x)
-    : n_(n), names_(std::move(names)), f_(std::move(f)), fx_(std::move(f_x)) {}
-
 TwoParameterEvaluation TwoParameterMap::evaluate(const Eigen::VectorXd& x, const Eigen::Vector2d& p,
                                                  bool derivatives) {
   TwoParameterEvaluation e = evaluate_x(x, p, derivatives);
   if (derivatives && e.ok) add_parameter_derivatives(x, p, e);
   return e;
 }
+
+FunctionMap2::FunctionMap2(int n, std::array<std::string, 2> names, Value f, JacobianX f_x)
+    : n_(n), names_(std::move(names)), f_(std::move(f)), fx_(std::move(f_x)) {}
 
 TwoParameterEvaluation FunctionMap2::evaluate_x(const Eigen::VectorXd& x, const Eigen::Vector2d& p,
                                                 bool state_derivative) {
@@ -63,13 +63,21 @@ TwoParameterEvaluation FunctionMap2::evaluate_x(const Eigen::VectorXd& x, const 
 void FunctionMap2::add_parameter_derivatives(const Eigen::VectorXd& x, const Eigen::Vector2d& p,
                                              TwoParameterEvaluation& at) {
   at.F_p.resize(n_, 2);
-  for (int k = 0; k < 2; ++k)
-    at.F_p.col(k) = parameter_difference(
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::VectorXd d = parameter_difference(
         [&](const Eigen::Vector2d& q, Eigen::VectorXd& v) {
           v = f_(x, q);
           return v.allFinite();
         },
         p, k);
+    if (d.size() == 0) {  // F not finite on a side: no column to assign
+      at.ok = false;
+      at.outcome = "not_finite";
+      at.detail = "F(x, p) is not finite next to " + names_[k] + " = " + std::to_string(p[k]);
+      return;
+    }
+    at.F_p.col(k) = d;
+  }
 }
 
 ReturnMapFamily2::ReturnMapFamily2(std::unique_ptr<ReturnMap> map, const std::array<std::string, 2>& keys)
